@@ -7,19 +7,25 @@
 //      settling), at the default mesh and at a mesh of about 3 000 coordinates.
 //
 //   cmake --build --preset release --target bench_contact
-//   ./build/release/bench/bench_contact [rolling simulated seconds (0.02)] [drop simulated seconds (0.1)]
+//   ./build/release/bench/bench_contact [rolling s (0.02)] [drop s (0.1)] [--runs ga1,ga2,...] [--step H] ...
+//   (--help lists the options)
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include <unsupported/Eigen/SparseExtra>
 
 #include "fetire/contact/brush_stribeck.hpp"
 #include "fetire/contact/road_contact.hpp"
 #include "fetire/element/craig_bampton.hpp"
+#include "fetire/integrate/cvode.hpp"
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/integrate/ida.hpp"
 #include "fetire/integrate/simulation.hpp"
@@ -39,6 +45,14 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+bool friction_on = true;  // --no-friction: normal contact only (where Newton's trouble comes from)
+
+Law road_law(const TireDescription& tire) {
+  Law law = contact::brush_stribeck_from(tire.contact);
+  law.friction_enabled = friction_on;
+  return law;
+}
+
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 Eigen::Matrix<double, 6, 1> zero_pose() { return Eigen::Matrix<double, 6, 1>::Zero(); }
@@ -53,21 +67,28 @@ integrate::GeneralizedAlphaOptions rolling_integrator() {
 
 void print_run(const char* what, const System& system, double duration, double wall,
                const integrate::IntegratorStatistics& s, const contact::ContactTotals& totals) {
-  std::printf("%-34s %6ld coordinates  %8.1f s per simulated s  %6lld steps  %6lld Newton  %5lld Jacobians  %5lld "
+  std::printf("%-58s %6ld coordinates  %8.1f s per simulated s  %6lld steps  %6lld Newton  %5lld Jacobians  %5lld "
               "factorizations  | N %7.1f N  Fx %7.1f N  %4zu bristles in contact\n",
               what, static_cast<long>(system.size()), wall / duration, s.steps, s.newton_iterations,
               s.jacobian_evaluations, s.factorizations, totals.normal_force, totals.force.x(), totals.bristles_in_contact);
 }
 
+/// What the rolling runs report besides the statistics: means over the second half of the
+/// run (after most of the spin-up), to compare step sizes and integrators.
+struct RollingMeans {
+  double normal_force = 0.0, longitudinal_force = 0.0, spin_rate = 0.0, hub_height = 0.0;
+  int samples = 0;
+};
+
 template <template <class> class IntegratorT>
 void free_rolling(const TireDescription& tire, unsigned threads, double duration,
-                  const typename IntegratorT<System>::Options& integrator_options) {
+                  const typename IntegratorT<System>::Options& integrator_options, const char* setting) {
   TireOptions options;
   options.gravity.setZero();
   const auto model = make_tire_model<Element>(tire, options);
   TireData<Element> data(model, threads);
   const InflationResult inflated = inflated_equilibrium(model, data);
-  const auto contact_model = contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact));
+  const auto contact_model = contact::make_contact_model(model.mesh, tire, road_law(tire));
   contact::ContactData contact_data(contact_model.layout);
   const double radius = 0.5 * tire.tread.overall_diameter, load = 3000.0, speed = 10.0;
   road::Ground ground = road::fixed_ground(std::make_shared<road::FlatRoad>(-radius + 1e-3));
@@ -76,37 +97,47 @@ void free_rolling(const TireDescription& tire, unsigned threads, double duration
   system.accept_step(0.0, rest.q, VectorX::Zero(rest.q.size()));
   ground.velocity = Vector3(-speed, 0.0, 0.0);  // the rig's Ground pulled backwards: the wheel rolls forward
   VectorX q_dot = VectorX::Zero(rest.q.size());
-  q_dot[system.size() - 1] = speed / (radius - 0.01);  // spin near free rolling
+  const Eigen::Index spin = system.size() - 1, height = system.size() - 2;  // free_rolling: z, then the spin angle
+  q_dot[spin] = speed / (radius - 0.01);  // spin near free rolling
   integrate::Simulation<System, IntegratorT> simulation(system, integrator_options, 0.0, rest.q, q_dot);
+  RollingMeans means;
+  simulation.add_observer([&](double t, const VectorX& q, const VectorX& v) {
+    if (t < 0.5 * duration) return;
+    means.normal_force += contact_data.totals.normal_force;
+    means.longitudinal_force += contact_data.totals.force.x();
+    means.spin_rate += v[spin];
+    means.hub_height += q[height];
+    ++means.samples;
+  });
   const auto start = Clock::now();
   const integrate::RunResult run = simulation.run_to(duration);
   const double wall = seconds_since(start);
   if (!run.completed) std::printf("  (stopped at t = %.6f s: %s)\n", run.time, run.message.c_str());
-  char what[64];
-  std::snprintf(what, sizeof what, "rolling 10 m/s 3 kN %s %u thr", IntegratorT<System>::name, data.threads);
+  char what[256];
+  std::snprintf(what, sizeof what, "rolling %s %u thr, %s", IntegratorT<System>::name, data.threads, setting);
   print_run(what, system, run.time, wall, simulation.integrator().statistics(), contact_data.totals);
+  if (means.samples > 0) {
+    const double n = means.samples;
+    std::printf("  second half: mean N %.1f N, mean Fx %.2f N, mean spin %.4f rad/s (v / omega = %.2f mm), "
+                "mean hub height %.3f mm\n",
+                means.normal_force / n, means.longitudinal_force / n, means.spin_rate / n,
+                1e3 * speed / (means.spin_rate / n), 1e3 * means.hub_height / n);
+  }
 }
 
-void drop(TireDescription tire, std::size_t segments, std::size_t sections, double duration) {
+void drop(TireDescription tire, std::size_t segments, std::size_t sections, double duration,
+          const integrate::GeneralizedAlphaOptions& alpha) {
   tire.mesh.segments = segments;
   tire.mesh.sections = sections;
   const auto model = make_tire_model<Element>(tire);  // gravity on
   TireData<Element> data(model);
   const InflationResult hanging = inflated_equilibrium(model, data);
-  const auto contact_model = contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact));
+  const auto contact_model = contact::make_contact_model(model.mesh, tire, road_law(tire));
   contact::ContactData contact_data(contact_model.layout);
   const double radius = 0.5 * tire.tread.overall_diameter;
   const road::Ground ground = road::fixed_ground(std::make_shared<road::FlatRoad>(-radius - 1e-3));
   System system(model, data, RimSupport::vertical_load(zero_pose(), -200.0 * 9.81), contact_model, contact_data,
                 ground);
-  integrate::GeneralizedAlphaOptions alpha;
-  alpha.rho_infinity = 0.8;
-  alpha.adaptive = true;
-  alpha.step = 1e-4;
-  alpha.max_step = 1e-3;
-  alpha.relative_tolerance = 1e-3;
-  alpha.absolute_tolerance = 1e-5;
-  alpha.keep_decomposition_steps = 10;
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(
       system, alpha, 0.0, system.system_coordinates(hanging.q), VectorX::Zero(system.size()));
   const auto start = Clock::now();
@@ -127,7 +158,7 @@ void dump_newton_matrix(const TireDescription& tire, const char* path) {
   const auto model = make_tire_model<Element>(tire, options);
   TireData<Element> data(model);
   const InflationResult inflated = inflated_equilibrium(model, data);
-  const auto contact_model = contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact));
+  const auto contact_model = contact::make_contact_model(model.mesh, tire, road_law(tire));
   contact::ContactData contact_data(contact_model.layout);
   const double radius = 0.5 * tire.tread.overall_diameter;
   const road::Ground ground = road::fixed_ground(std::make_shared<road::FlatRoad>(-radius + 1e-3));
@@ -148,24 +179,75 @@ void dump_newton_matrix(const TireDescription& tire, const char* path) {
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IONBF, 0);  // every line as soon as it is measured
-  if (argc > 2 && std::strcmp(argv[1], "--dump") == 0) {
-    dump_newton_matrix(io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json"), argv[2]);
+  CLI::App app{"fetire contact benchmark: free rolling at 10 m/s under 3 kN, 200 kg drop"};
+  double rolling_time = 0.02, drop_time = 0.1;
+  std::vector<std::string> runs{"ga1", "ga2", "ga-renew", "ida", "cvode", "drop", "drop-small"};
+  std::string dump_path;
+  integrate::GeneralizedAlphaOptions alpha = rolling_integrator();
+  int sundials_keep = 10;
+  app.add_option("rolling_time", rolling_time, "simulated seconds of free rolling")->capture_default_str();
+  app.add_option("drop_time", drop_time, "simulated seconds of the drop")->capture_default_str();
+  app.add_option("--runs", runs,
+                 "which runs: ga1 ga2 (generalized-alpha, 1 / 2 threads), ga-renew (a new Newton matrix every "
+                 "step), ida, cvode, drop (default mesh), drop-small (16 x 36)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--step", alpha.step, "generalized-alpha step, s")->capture_default_str();
+  app.add_option("--keep", alpha.keep_decomposition_steps, "generalized-alpha: keep the factorisation up to N steps")
+      ->capture_default_str();
+  app.add_option("--refactor-rate", alpha.refactor_convergence_rate,
+                 "generalized-alpha: renew a kept factorisation when Newton contracts slower")
+      ->capture_default_str();
+  app.add_option("--rtol", alpha.relative_tolerance, "generalized-alpha relative tolerance")->capture_default_str();
+  app.add_option("--atol", alpha.absolute_tolerance, "generalized-alpha absolute tolerance, m")->capture_default_str();
+  app.add_option("--rotational-weight", alpha.rotational_accuracy_weight, "accuracy weight of angles (33.3.4)")
+      ->capture_default_str();
+  app.add_option("--rho", alpha.rho_infinity, "generalized-alpha spectral radius at infinity")->capture_default_str();
+  app.add_option("--sundials-keep", sundials_keep, "IDA / CVODE: keep the factorisation up to N steps")
+      ->capture_default_str();
+  app.add_flag("--no-friction", [](std::int64_t) { friction_on = false; }, "normal contact only");
+  app.add_option("--dump", dump_path, "only write the Newton matrix of the pressed tire (Matrix Market) and stop");
+  CLI11_PARSE(app, argc, argv);
+
+  const TireDescription tire = io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json");
+  if (!dump_path.empty()) {
+    dump_newton_matrix(tire, dump_path.c_str());
     return 0;
   }
-  const double rolling_time = argc > 1 ? std::atof(argv[1]) : 0.02;
-  const double drop_time = argc > 2 ? std::atof(argv[2]) : 0.1;
-  const TireDescription tire = io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json");
   std::printf("bundled tire %s, mesh %zu x %zu\n", tire.name.c_str(), tire.mesh.segments, tire.mesh.sections);
+  char setting[128];
+  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f", alpha.step, alpha.keep_decomposition_steps,
+                alpha.refactor_convergence_rate);
+  integrate::GeneralizedAlphaOptions renew = alpha;
+  renew.keep_decomposition_steps = 1;
+  integrate::IdaOptions ida;
+  ida.relative_tolerance = 1e-4;
+  ida.absolute_tolerance = 1e-6;
+  ida.keep_decomposition_steps = sundials_keep;
+  integrate::CvodeOptions cvode;
+  static_cast<integrate::SundialsOptions&>(cvode) = ida;
+  char sundials_setting[96];
+  std::snprintf(sundials_setting, sizeof sundials_setting, "rtol 1e-4 atol 1e-6 keep %d", sundials_keep);
+  integrate::GeneralizedAlphaOptions drop_alpha;  // adaptive: the impact needs short steps, the fall none
+  drop_alpha.rho_infinity = alpha.rho_infinity;
+  drop_alpha.adaptive = true;
+  drop_alpha.step = 1e-4;
+  drop_alpha.max_step = 1e-3;
+  drop_alpha.relative_tolerance = 1e-3;
+  drop_alpha.absolute_tolerance = 1e-5;
+  drop_alpha.keep_decomposition_steps = alpha.keep_decomposition_steps;
   try {
-    for (const unsigned threads : {1u, 2u})
-      free_rolling<integrate::GeneralizedAlpha>(tire, threads, rolling_time, rolling_integrator());
-    integrate::IdaOptions ida;
-    ida.relative_tolerance = 1e-4;
-    ida.absolute_tolerance = 1e-6;
-    ida.keep_decomposition_steps = 10;
-    free_rolling<integrate::Ida>(tire, 2, rolling_time, ida);
-    drop(tire, tire.mesh.segments, tire.mesh.sections, drop_time);
-    drop(tire, 16, 36, drop_time);  // 3 246 coordinates
+    for (const std::string& run : runs) {
+      if (run == "ga1") free_rolling<integrate::GeneralizedAlpha>(tire, 1, rolling_time, alpha, setting);
+      else if (run == "ga2") free_rolling<integrate::GeneralizedAlpha>(tire, 2, rolling_time, alpha, setting);
+      else if (run == "ga-renew")
+        free_rolling<integrate::GeneralizedAlpha>(tire, 2, rolling_time, renew, "renewed every step");
+      else if (run == "ida") free_rolling<integrate::Ida>(tire, 2, rolling_time, ida, sundials_setting);
+      else if (run == "cvode") free_rolling<integrate::Cvode>(tire, 2, rolling_time, cvode, sundials_setting);
+      else if (run == "drop") drop(tire, tire.mesh.segments, tire.mesh.sections, drop_time, drop_alpha);
+      else if (run == "drop-small") drop(tire, 16, 36, drop_time, drop_alpha);  // 3 246 coordinates
+      else std::printf("unknown run '%s' (see --help)\n", run.c_str());
+    }
   } catch (const std::exception& e) {
     std::printf("failed: %s\n", e.what());
     return 1;

@@ -1,7 +1,8 @@
 // The tire on the road (33.2.5): contact forces in the wheel's equations and their
 // Jacobians against finite differences; a tire pressed on a flat road by a load, whose
 // bristles carry the load. One translation unit (the element code compiles slowly).
-#include "fetire/contact/road_contact.hpp"
+#include "fetire/contact.hpp"  // the umbrellas compile with the parts
+#include "fetire/rig.hpp"
 #include "fetire/tire/static_equilibrium.hpp"
 #include "fetire/tire/tire_system.hpp"
 
@@ -9,15 +10,12 @@
 
 #include <memory>
 
-#include "fetire/contact/brush_stribeck.hpp"
-#include "fetire/contact/regularized_coulomb.hpp"
 #include "fetire/element/craig_bampton.hpp"
 #include "fetire/io/tire_file.hpp"
 #include "fetire/road/flat_road.hpp"
 #include "fetire/road/ground.hpp"
 #include "fetire/road/read_road.hpp"
 #include "fetire/integrate/state_file.hpp"
-#include "fetire/rig/bounce_test.hpp"
 
 #include <sstream>
 

@@ -191,6 +191,12 @@ public:
     require_argument(ground.surface != nullptr, "ground surface", "null", "a road");
     require_argument(data.state.size() == model.layout.size(), "contact data size", data.state.size(),
                      std::to_string(model.layout.size()) + " bristles (data of this contact model)");
+    // The longest bristle of each element, once: may_touch runs for every element at every evaluation.
+    const BristleLayout& layout = model.layout;
+    element_reach_.assign(layout.element_first.empty() ? 0 : layout.element_first.size() - 1, 0.0);
+    for (std::size_t e = 0; e < element_reach_.size(); ++e)
+      for (std::uint32_t b = layout.element_first[e]; b < layout.element_first[e + 1]; ++b)
+        element_reach_[e] = std::max(element_reach_[e], layout.bristles[b].free_length);
   }
   /// The time at which the next evaluations happen (the ground moves), s.
   void set_time(double time) { time_ = time; }
@@ -200,7 +206,7 @@ public:
                     bool jacobians, tire::ElementLoad& load) const {
     const BristleLayout& layout = model_.layout;
     const std::uint32_t first = layout.element_first[e], last = layout.element_first[e + 1];
-    if (first == last || !may_touch(first, last, x)) return false;
+    if (first == last || !may_touch(element_reach_[e], x)) return false;
     std::array<Vector3, 4> nodes;
     for (int a = 0; a < 4; ++a) nodes[a] = x.segment<3>(3 * a);
     bool loaded = false;
@@ -210,10 +216,8 @@ public:
       load.force_velocity.setZero();
     }
     using Dual12 = Dual<12>;
-    std::array<Vector3T<Dual12>, 4> dual_nodes;
-    if (jacobians)
-      for (int a = 0; a < 4; ++a)
-        for (int i = 0; i < 3; ++i) dual_nodes[a][i] = Dual12::variable(nodes[a][i], 3 * a + i);
+    std::array<Vector3T<Dual12>, 4> dual_nodes;  // seeded at the first touching bristle: most loaded elements have none
+    bool dual_nodes_seeded = false;
     for (std::uint32_t b = first; b < last; ++b) {
       const Bristle& bristle = layout.bristles[b];
       const BristleTip<double> tip = bristle_tip<double>(nodes, bristle.xi, bristle.eta, bristle.free_length);
@@ -237,6 +241,11 @@ public:
                                          r.friction_rate * n.transpose();
       // Second derivatives of the tip from the dual pass: d(J)/dx gives dp_dot/dx = dJ/dx x_dot
       // and the geometric stiffness J^T f differentiated at fixed f.
+      if (!dual_nodes_seeded) {
+        for (int a = 0; a < 4; ++a)
+          for (int i = 0; i < 3; ++i) dual_nodes[a][i] = Dual12::variable(nodes[a][i], 3 * a + i);
+        dual_nodes_seeded = true;
+      }
       const BristleTip<Dual12> dual_tip = bristle_tip<Dual12>(dual_nodes, bristle.xi, bristle.eta, bristle.free_length);
       Eigen::Matrix<double, 3, 12> velocity_position = Eigen::Matrix<double, 3, 12>::Zero();
       Eigen::Matrix<double, 12, 12> geometric = Eigen::Matrix<double, 12, 12>::Zero();
@@ -257,10 +266,8 @@ public:
 
 private:
   /// False if the element's bristles cannot reach the road: the box of its nodes grown by
-  /// its longest bristle is clear of the road.
-  bool may_touch(std::uint32_t first, std::uint32_t last, const Eigen::Matrix<double, 12, 1>& x) const {
-    double reach = 0.0;
-    for (std::uint32_t b = first; b < last; ++b) reach = std::max(reach, model_.layout.bristles[b].free_length);
+  /// its longest bristle (reach, m) is clear of the road.
+  bool may_touch(double reach, const Eigen::Matrix<double, 12, 1>& x) const {
     Vector3 lower = x.segment<3>(0), upper = x.segment<3>(0);
     for (int a = 1; a < 4; ++a) {
       lower = lower.cwiseMin(Vector3(x.segment<3>(3 * a)));
@@ -273,6 +280,7 @@ private:
   const ContactModel<L>& model_;
   const ContactData& data_;
   const road::Ground& ground_;
+  std::vector<double> element_reach_;  ///< longest bristle per element, m
   double time_ = 0.0;
 };
 

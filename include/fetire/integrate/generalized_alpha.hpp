@@ -410,10 +410,15 @@ private:
           return false;
         }
         // Stop on the estimated remaining error rate/(1 - rate) |correction| (IDA; Hairer-Wanner IV.8),
-        // the rate carried over from the last step while the matrix is kept.
+        // the rate carried over from the last step while the matrix is kept. A first correction
+        // larger than the tolerance itself is never accepted on a carried rate: the kept matrix
+        // may be staler now than when the rate was measured, and on the rolling tire accepting
+        // such corrections left errors of several tolerances in the accelerations, which the
+        // next predictor amplified (docs/benchmarks.md, "Tire on the road").
         if (m == 0) {
           first_norm = norm;
-          if (norm <= 1e-4 * options_.newton_tolerance || rate_factor_ * norm <= options_.newton_tolerance) {
+          if (norm <= 1e-4 * options_.newton_tolerance ||
+              (norm <= 1.0 && rate_factor_ * norm <= options_.newton_tolerance)) {
             converged = true;
             break;
           }
