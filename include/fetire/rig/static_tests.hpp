@@ -1,0 +1,212 @@
+#pragma once
+/// \file
+/// The rig's static tests (33.3.13.4, tests 1-5 of the series 33.3.14.1) as static
+/// equilibria of the tire on the flat road, hub held except its height:
+///  - equilibrium at a given load, friction off (33.3.13.4.1); the minimum-load equilibrium
+///    (load = the tire's weight) gives the unloaded radius R0 (33.3.14.1);
+///  - deflection R0 - (centre height above the road) and contact patch length;
+///  - vertical stiffness Kz = dF/d(deflection) from equilibria at load (1 +- load_step);
+///  - longitudinal and lateral stiffnesses Kx, Ky and the yaw stiffness Kaz: from the loaded
+///    equilibrium the bristles stick where they touch (anchors at their contact points),
+///    friction on, the hub shifted by +-shift along x or y, or turned by +-yaw about Z; the
+///    road's force (moment) on the tire against the shift: Kx = -dFx/dx, Ky = -dFy/dy,
+///    Kaz = -dMz/dalpha (central differences). The manual reaches the same states by slow
+///    shifts in time (its "stiffness section computation time"); a static solve is that
+///    limit without the time;
+///  - the rotation-Z sticking factor k_mz (33.3.14.4): with every bristle of the loaded patch
+///    sliding at f0 N_i against a turn about the patch centre, M_z,max = f0 sum N_i r_i, so
+///    k_mz = sum N_i r_i / sum N_i, r_i the bristle's horizontal distance from the
+///    normal-force-weighted centre of the patch (the upper estimate the manual describes).
+/// Derivations and choices: docs/theory/rig.md.
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "fetire/contact/road_contact.hpp"
+#include "fetire/core/error.hpp"
+#include "fetire/rig/rig_tire.hpp"
+#include "fetire/tire/static_equilibrium.hpp"
+#include "fetire/tire/tire_system.hpp"
+
+namespace fetire::rig {
+
+/// The tire at rest on the road under a load (friction off), in wheel coordinates.
+struct LoadedState {
+  double load = 0.0;            ///< hub load, N (downwards)
+  VectorX q;                    ///< all wheel coordinates at equilibrium
+  double centre_height = 0.0;   ///< wheel centre above the road: the loaded radius, m
+  contact::ContactTotals totals;             ///< the contact outputs at equilibrium
+  std::vector<contact::BristleResult> bristles;  ///< per bristle (contact points, forces)
+  int iterations = 0;           ///< nonlinear solver iterations
+};
+
+/// Settings of the static tests.
+struct StaticTestOptions {
+  double shift = 1e-3;             ///< hub shift of Kx and Ky, m (the manual: of the order of 0.01 m over a test)
+  double yaw = 0.5 * std::numbers::pi / 180.0;  ///< hub turn of Kaz, rad (the manual: about 0.5 deg)
+  double load_step = 0.05;         ///< relative load change of Kz
+  tire::StaticEquilibriumOptions solver{tire::EquilibriumSolver::kinsol, 1e-8, 1.0, 100};
+};
+
+/// Static results at one load (the manual's Figure 33.116 columns).
+struct StaticResult {
+  double load = 0.0;                   ///< N
+  double deflection = 0.0;             ///< R0 - centre height, m
+  double centre_height = 0.0;          ///< loaded radius, m
+  double contact_patch_length = 0.0;   ///< m
+  double kx = 0.0, ky = 0.0, kz = 0.0; ///< N/m
+  double kaz = 0.0;                    ///< N m/rad
+  double rot_z_sticking_factor = 0.0;  ///< k_mz, m
+  /// The forces (moment) of the +-shifts, road on tire: Fx(+dx), Fx(-dx), Fy(+dy), Fy(-dy) in N;
+  /// Mz(+dalpha), Mz(-dalpha) in N m (for the symmetry checks).
+  double fx_plus = 0.0, fx_minus = 0.0, fy_plus = 0.0, fy_minus = 0.0, mz_plus = 0.0, mz_minus = 0.0;
+  std::size_t bristles_in_contact = 0;
+  std::size_t bristles_sliding_in_shifts = 0;  ///< largest number sliding in any shifted state
+};
+
+namespace detail {
+
+inline RimPose rest_pose() { return RimPose::Zero(); }
+
+/// The static equilibrium of `system` from the wheel coordinates `start`, accepted (the
+/// contact outputs and anchors of `contact_data` describe it afterwards).
+template <element::ElementFormulation E>
+VectorX settle(typename RigTire<E>::System& system, const VectorX& start, const tire::StaticEquilibriumOptions& options,
+               int* iterations = nullptr) {
+  const tire::StaticEquilibriumResult rest = tire::static_equilibrium(system, system.system_coordinates(start), 0.0, options);
+  system.accept_step(0.0, rest.q, VectorX::Zero(rest.q.size()));
+  if (iterations) *iterations = rest.solve.iterations;
+  return system.wheel_coordinates(rest.q);
+}
+
+/// k_mz (see the file comment) from the bristles of a loaded state.
+inline double sticking_factor(const std::vector<contact::BristleResult>& bristles) {
+  double total = 0.0;
+  Vector3 centre = Vector3::Zero();
+  for (const contact::BristleResult& b : bristles)
+    if (b.in_contact) {
+      total += b.normal_force;
+      centre += b.normal_force * b.contact_point;
+    }
+  if (!(total > 0.0)) return 0.0;
+  centre /= total;
+  double moment_arm = 0.0;
+  for (const contact::BristleResult& b : bristles)
+    if (b.in_contact) moment_arm += b.normal_force * (b.contact_point - centre).head<2>().norm();
+  return moment_arm / total;
+}
+
+} // namespace detail
+
+/// Equilibrium at `load` (N, > 0, downwards on the hub), friction off (33.3.13.4.1), hub free
+/// in height only, from the wheel coordinates `start` (default: the inflated tire).
+/// \throws ArgumentError for a bad load; solve::NonlinearSolveError when it does not converge
+template <element::ElementFormulation E>
+LoadedState loaded_equilibrium(RigTire<E>& rig, double load, const StaticTestOptions& options = {},
+                               const VectorX* start = nullptr) {
+  require_argument(std::isfinite(load) && load > 0.0, "rig load [N]", load, "> 0");
+  contact::ContactData contact_data(rig.contact_model(false).layout);
+  typename RigTire<E>::System system(rig.model(), rig.data(), tire::RimSupport::vertical_load(detail::rest_pose(), -load),
+                                     rig.contact_model(false), contact_data, rig.ground());
+  LoadedState state;
+  state.load = load;
+  state.q = detail::settle<E>(system, start ? *start : rig.inflated().q, options.solver, &state.iterations);
+  state.centre_height = state.q[rig.model().rim_first() + 2] - rig.road_height();
+  state.totals = contact_data.totals;
+  state.bristles = contact_data.results;
+  return state;
+}
+
+/// The unloaded radius R0: the centre height at the minimum load, the tire's weight (33.3.14.1).
+template <element::ElementFormulation E>
+LoadedState minimum_load_equilibrium(RigTire<E>& rig, const StaticTestOptions& options = {}) {
+  return loaded_equilibrium(rig, rig.tire_weight(), options);
+}
+
+/// The static tests at the loaded state `at` (see the file comment), with R0 from the
+/// minimum-load equilibrium.
+template <element::ElementFormulation E>
+StaticResult static_tests(RigTire<E>& rig, const LoadedState& at, double unloaded_radius,
+                          const StaticTestOptions& options = {}) {
+  require_argument(options.shift > 0.0, "StaticTestOptions.shift [m]", options.shift, "> 0");
+  require_argument(options.yaw > 0.0, "StaticTestOptions.yaw [rad]", options.yaw, "> 0");
+  require_argument(options.load_step > 0.0 && options.load_step < 0.5, "StaticTestOptions.load_step",
+                   options.load_step, "in (0, 0.5)");
+  StaticResult result;
+  result.load = at.load;
+  result.centre_height = at.centre_height;
+  result.deflection = unloaded_radius - at.centre_height;
+  result.contact_patch_length = at.totals.patch_length;
+  result.bristles_in_contact = at.totals.bristles_in_contact;
+  result.rot_z_sticking_factor = detail::sticking_factor(at.bristles);
+
+  // Kz: equilibria at load (1 +- step), friction off.
+  const LoadedState heavier = loaded_equilibrium(rig, at.load * (1.0 + options.load_step), options, &at.q);
+  const LoadedState lighter = loaded_equilibrium(rig, at.load * (1.0 - options.load_step), options, &at.q);
+  result.kz = (heavier.load - lighter.load) / (lighter.centre_height - heavier.centre_height);
+
+  // Kx, Ky, Kaz: the bristles stuck at their loaded contact points, friction on, the hub
+  // moved by `offset` (held there) and free in height under the same load.
+  const auto shifted = [&](int coordinate, double offset) {
+    contact::ContactData contact_data(rig.contact_model(true).layout);
+    {
+      // Anchors: accepting the loaded state with friction on sets each touching bristle's
+      // anchor at its contact point (no deviation yet).
+      typename RigTire<E>::System at_rest(rig.model(), rig.data(),
+                                          tire::RimSupport::vertical_load(detail::rest_pose(), -at.load),
+                                          rig.contact_model(true), contact_data, rig.ground());
+      at_rest.accept_step(0.0, at_rest.system_coordinates(at.q), VectorX::Zero(at_rest.size()));
+    }
+    RimPose pose = detail::rest_pose();
+    pose[coordinate] = offset;
+    typename RigTire<E>::System system(rig.model(), rig.data(), tire::RimSupport::vertical_load(pose, -at.load),
+                                       rig.contact_model(true), contact_data, rig.ground());
+    VectorX start = at.q;
+    start[rig.model().rim_first() + coordinate] = offset;
+    detail::settle<E>(system, start, options.solver);
+    result.bristles_sliding_in_shifts = std::max(result.bristles_sliding_in_shifts, contact_data.totals.bristles_sliding);
+    return contact_data.totals;
+  };
+  result.fx_plus = shifted(0, options.shift).force.x();
+  result.fx_minus = shifted(0, -options.shift).force.x();
+  result.fy_plus = shifted(1, options.shift).force.y();
+  result.fy_minus = shifted(1, -options.shift).force.y();
+  result.mz_plus = shifted(5, options.yaw).moment.z();
+  result.mz_minus = shifted(5, -options.yaw).moment.z();
+  result.kx = -(result.fx_plus - result.fx_minus) / (2.0 * options.shift);
+  result.ky = -(result.fy_plus - result.fy_minus) / (2.0 * options.shift);
+  result.kaz = -(result.mz_plus - result.mz_minus) / (2.0 * options.yaw);
+  return result;
+}
+
+/// The static part of the series (33.3.14.1 tests 1-5) over `loads` (N, ascending): R0 from
+/// the minimum-load equilibrium, then per load the equilibrium (started from the previous
+/// one) and the static tests.
+struct StaticSeries {
+  double unloaded_radius = 0.0;        ///< R0, m
+  std::vector<StaticResult> results;   ///< one per load
+  std::vector<LoadedState> equilibria; ///< the loaded states (start of the dynamic tests)
+};
+
+template <element::ElementFormulation E>
+StaticSeries static_series(RigTire<E>& rig, const std::vector<double>& loads, const StaticTestOptions& options = {}) {
+  require_argument(!loads.empty(), "rig loads", 0, "at least one load");
+  for (std::size_t i = 0; i < loads.size(); ++i)
+    require_argument(std::isfinite(loads[i]) && loads[i] > rig.tire_weight() && (i == 0 || loads[i] > loads[i - 1]),
+                     "rig load " + std::to_string(i) + " [N]", loads[i],
+                     "ascending loads above the tire's weight (" + std::to_string(rig.tire_weight()) + " N)");
+  StaticSeries series;
+  const LoadedState minimum = minimum_load_equilibrium(rig, options);
+  series.unloaded_radius = minimum.centre_height;
+  const VectorX* start = &minimum.q;
+  for (const double load : loads) {
+    series.equilibria.push_back(loaded_equilibrium(rig, load, options, start));
+    start = &series.equilibria.back().q;
+    series.results.push_back(static_tests(rig, series.equilibria.back(), series.unloaded_radius, options));
+  }
+  return series;
+}
+
+} // namespace fetire::rig
