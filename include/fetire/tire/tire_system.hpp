@@ -9,6 +9,7 @@
 /// (contact/road_contact.hpp) and their anchors advance on every accepted step.
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -20,13 +21,34 @@
 
 namespace fetire::tire {
 
-/// How the rim is supported: held coordinates keep `pose`; the others are free and carry
-/// `applied` (generalised force on the rim's coordinates: N on r_w, N m on the 3-1-2 angles'
-/// generalised torques).
+/// A prescribed value at a time with its first two time derivatives (units of the coordinate,
+/// per s, per s^2).
+struct PrescribedValue {
+  double value = 0.0, rate = 0.0, acceleration = 0.0;
+};
+
+/// A function of time giving a prescribed value: the rig's controls (33.3.13.1.3).
+using TimeFunction = std::function<PrescribedValue(double)>;
+
+/// How the rim is supported, per rim coordinate k in (x, y, z, pi_x, pi_y, pi_z):
+///  - held: the coordinate is not a system coordinate; it keeps `pose[k]` at rest, or follows
+///    `motion[k](t)` (value, rate and acceleration: the inertia of a prescribed motion is in
+///    the equations);
+///  - free: it carries the generalised force (N on r_w, N m on the 3-1-2 angles' generalised
+///    torques) of the hub joint (33.3.1.2.1), a linear spring-damper towards a target plus loads,
+///        Q_k = applied[k] + load[k](t) - stiffness[k] (q_k - target_k) - damping[k] (q_dot_k - target_rate_k),
+///    the target being `target[k](t)` or `pose[k]` at rest (the manual's -k_x (x - x_t) - d_x v,
+///    the tire load with k_z and d_z, and the spin torque -k_ay (angle - angle_y) - d_ay (omega - om_y)
+///    + traction_torque).
 struct RimSupport {
   std::array<bool, 6> held{};                                    ///< per rim coordinate (x, y, z, pi_x, pi_y, pi_z)
   Eigen::Matrix<double, 6, 1> pose = Eigen::Matrix<double, 6, 1>::Zero();     ///< values of the held coordinates
-  Eigen::Matrix<double, 6, 1> applied = Eigen::Matrix<double, 6, 1>::Zero();  ///< loads on the free ones
+  Eigen::Matrix<double, 6, 1> applied = Eigen::Matrix<double, 6, 1>::Zero();  ///< constant loads on the free ones
+  std::array<TimeFunction, 6> motion{};   ///< held coordinates that move (empty: at rest at pose)
+  Eigen::Matrix<double, 6, 1> stiffness = Eigen::Matrix<double, 6, 1>::Zero();  ///< joint springs of free coordinates
+  Eigen::Matrix<double, 6, 1> damping = Eigen::Matrix<double, 6, 1>::Zero();    ///< joint dampers of free coordinates
+  std::array<TimeFunction, 6> target{};   ///< spring-damper targets (empty: pose at rest)
+  std::array<TimeFunction, 6> load{};     ///< time-dependent loads on free coordinates, added to applied
 
   /// Every rim coordinate free (the whole wheel), no load.
   static RimSupport free() { return {}; }
@@ -105,6 +127,7 @@ public:
 
   /// Advances the bristles' anchors and the contact outputs to the accepted state.
   void accept_step(double t, const VectorX& q, const VectorX& q_dot) {
+    update_held(t);
     if constexpr (with_contact) {
       const VectorX full_q = wheel_coordinates(q), full_q_dot = wheel_rates(q_dot);
       const auto& mesh = model_.mesh;
@@ -138,9 +161,10 @@ public:
     for (std::size_t k = 0; k < selected_.size(); ++k) full[selected_[k]] = q[static_cast<Eigen::Index>(k)];
     return full;
   }
-  /// All rates of the wheel (zero for held coordinates).
+  /// All rates of the wheel (held coordinates: their prescribed rates at the last evaluation
+  /// or accepted step; zero at rest).
   VectorX wheel_rates(const VectorX& q_dot) const {
-    VectorX full = VectorX::Zero(full_q_.size());
+    VectorX full = full_q_dot_;
     for (std::size_t k = 0; k < selected_.size(); ++k) full[selected_[k]] = q_dot[static_cast<Eigen::Index>(k)];
     return full;
   }
@@ -167,7 +191,14 @@ private:
       if (support_.held[static_cast<std::size_t>(k)]) full_q_[rim + k] = support_.pose[k];
     full_q_dot_ = VectorX::Zero(n);
     full_q_ddot_ = VectorX::Zero(n);
-    if (whole_) return;
+    for (std::size_t k = 0; k < 6; ++k)
+      require_argument(support_.held[k] || !support_.motion[k], "RimSupport.motion[" + std::to_string(k) + "]",
+                       "set", "empty for a free coordinate (a prescribed motion needs held[k])");
+    update_held(0.0);
+    if (whole_) {
+      find_joint_diagonal(model_.pattern, [](int wheel) { return wheel; });
+      return;
+    }
     // The system's pattern: the wheel's rows and columns that are selected; each value taken
     // from its place in the wheel's matrices (the pattern is fixed, so this is done once).
     std::vector<int> position(static_cast<std::size_t>(n), -1);
@@ -194,9 +225,52 @@ private:
                                 selected_[static_cast<std::size_t>(column)]);
     jacobian_qdot_ = jacobian_q_;
     mass_ = jacobian_q_;
+    find_joint_diagonal(jacobian_q_, [&position](int wheel) { return position[static_cast<std::size_t>(wheel)]; });
+  }
+
+  /// Value index, in the system's matrix pattern, of the diagonal entry of each free rim
+  /// coordinate whose joint has a spring or a damper.
+  template <typename SystemIndex>
+  void find_joint_diagonal(const SparseMatrix& pattern, SystemIndex system_index) {
+    const int rim = model_.rim_first();
+    for (std::size_t k = 0; k < 6; ++k) {
+      const auto e = static_cast<Eigen::Index>(k);
+      if (support_.held[k] || (support_.stiffness[e] == 0.0 && support_.damping[e] == 0.0)) continue;
+      require_argument(std::isfinite(support_.stiffness[e]) && std::isfinite(support_.damping[e]),
+                       "RimSupport stiffness/damping[" + std::to_string(k) + "]", support_.stiffness[e], "finite");
+      const int column = system_index(rim + static_cast<int>(k));
+      joint_diagonal_.emplace_back(k, static_cast<int>(detail::entry_index(pattern, column, column)));
+    }
+  }
+
+  /// The held rim coordinates that move, at time t.
+  void update_held(double t) {
+    const int rim = model_.rim_first();
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (!support_.held[k] || !support_.motion[k]) continue;
+      const PrescribedValue m = support_.motion[k](t);
+      full_q_[rim + static_cast<int>(k)] = m.value;
+      full_q_dot_[rim + static_cast<int>(k)] = m.rate;
+      full_q_ddot_[rim + static_cast<int>(k)] = m.acceleration;
+    }
+  }
+
+  /// The hub joint's generalised force on free rim coordinate k (see RimSupport).
+  double joint_force(std::size_t k, double t, double q, double q_dot) const {
+    double force = support_.applied[static_cast<Eigen::Index>(k)];
+    if (support_.load[k]) force += support_.load[k](t).value;
+    const double stiffness = support_.stiffness[static_cast<Eigen::Index>(k)];
+    const double damping = support_.damping[static_cast<Eigen::Index>(k)];
+    if (stiffness != 0.0 || damping != 0.0) {
+      const PrescribedValue target =
+          support_.target[k] ? support_.target[k](t) : PrescribedValue{support_.pose[static_cast<Eigen::Index>(k)]};
+      force -= stiffness * (q - target.value) + damping * (q_dot - target.rate);
+    }
+    return force;
   }
 
   void evaluate_as(double t, const VectorX& q, const VectorX& q_dot, const VectorX& q_ddot, Evaluate what) {
+    update_held(t);
     for (std::size_t k = 0; k < selected_.size(); ++k) {
       const auto i = static_cast<Eigen::Index>(k);
       full_q_[selected_[k]] = q[i];
@@ -214,16 +288,30 @@ private:
     residual_.resize(size());
     for (std::size_t k = 0; k < selected_.size(); ++k) {
       const int i = selected_[k];
-      residual_[static_cast<Eigen::Index>(k)] = data_.residual[i] - (i >= rim ? support_.applied[i - rim] : 0.0);
+      residual_[static_cast<Eigen::Index>(k)] =
+          data_.residual[i] -
+          (i >= rim ? joint_force(static_cast<std::size_t>(i - rim), t, full_q_[i], full_q_dot_[i]) : 0.0);
+    }
+    if (what == Evaluate::residual_and_jacobians) {
+      // The joint's springs and dampers on the diagonal: dF/dq += k, dF/dq_dot += d (F = internal - Q).
+      SparseMatrix& stiffness = whole_ ? data_.jacobian_q : jacobian_q_;
+      SparseMatrix& damping = whole_ ? data_.jacobian_qdot : jacobian_qdot_;
+      if (!whole_) {
+        copy_values(data_.jacobian_q, jacobian_q_);
+        copy_values(data_.jacobian_qdot, jacobian_qdot_);
+      }
+      for (const auto& [k, at] : joint_diagonal_) {
+        stiffness.valuePtr()[at] += support_.stiffness[static_cast<Eigen::Index>(k)];
+        damping.valuePtr()[at] += support_.damping[static_cast<Eigen::Index>(k)];
+      }
     }
     if (whole_ || what == Evaluate::residual) return;
-    const auto copy = [this](const SparseMatrix& from, SparseMatrix& to) {
-      for (std::size_t at = 0; at < value_source_.size(); ++at) to.valuePtr()[at] = from.valuePtr()[value_source_[at]];
-    };
-    copy(data_.mass, mass_);
-    if (what != Evaluate::residual_and_jacobians) return;
-    copy(data_.jacobian_q, jacobian_q_);
-    copy(data_.jacobian_qdot, jacobian_qdot_);
+    copy_values(data_.mass, mass_);
+  }
+
+  /// The system's entries of a wheel matrix (same pattern as the wheel's, fixed).
+  void copy_values(const SparseMatrix& from, SparseMatrix& to) const {
+    for (std::size_t at = 0; at < value_source_.size(); ++at) to.valuePtr()[at] = from.valuePtr()[value_source_[at]];
   }
 
   const TireModel<E>& model_;
@@ -236,6 +324,7 @@ private:
   std::vector<int> selected_;      ///< wheel coordinate of each system coordinate
   bool whole_ = false;             ///< every wheel coordinate is a system coordinate
   std::vector<int> value_source_;  ///< value index in the wheel's pattern of each system entry
+  std::vector<std::pair<std::size_t, int>> joint_diagonal_;  ///< (rim coordinate, value index) of joint springs
   VectorX full_q_, full_q_dot_, full_q_ddot_, residual_;
   SparseMatrix jacobian_q_, jacobian_qdot_, mass_;
 };

@@ -1,0 +1,115 @@
+#pragma once
+/// \file
+/// Free rolling and the effective rolling radius (33.3.13.6, series test 6 of 33.3.14.1):
+/// the hub free in height under the load and free in spin without torque (the manual's
+/// "Free rolling" macro), the Ground pulled backwards at v0 under the wheel, which starts
+/// from the loaded equilibrium spinning at v0 / (loaded radius), near its steady state (the
+/// manual's advice, Figure 33.98). After the transient the spin rate omega_0 is averaged over
+/// the last `averaging_window` (the manual's T_a) and r_e0 = v0 / omega_0 (33.3.13.6).
+
+#include <cmath>
+#include <vector>
+
+#include "fetire/contact/road_contact.hpp"
+#include "fetire/core/error.hpp"
+#include "fetire/integrate/generalized_alpha.hpp"
+#include "fetire/integrate/simulation.hpp"
+#include "fetire/rig/rig_tire.hpp"
+#include "fetire/rig/static_tests.hpp"
+#include "fetire/road/ground.hpp"
+#include "fetire/tire/tire_system.hpp"
+
+namespace fetire::rig {
+
+/// The rig's integrator for rolling tests: generalized-alpha, rho_inf 0.8, fixed step 5e-4 s,
+/// the factorisation kept up to 10 steps (docs/benchmarks.md, "Tire on the road": the step
+/// against 2e-4 s changes the rolling radius by 0.3 mm in 322 at 10 m/s).
+inline integrate::GeneralizedAlphaOptions rolling_integrator() {
+  integrate::GeneralizedAlphaOptions alpha;
+  alpha.rho_infinity = 0.8;
+  alpha.step = 5e-4;
+  alpha.keep_decomposition_steps = 10;
+  return alpha;
+}
+
+/// Settings of the free-rolling test.
+struct FreeRollingOptions {
+  double speed = 4.0;              ///< v0, the Ground's speed, m/s (the manual's example, 33.3.13.6)
+  double duration = 0.25;          ///< simulated time, s
+  double averaging_window = 0.1;   ///< T_a: the means are taken over the run's last T_a, s
+  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
+};
+
+/// Results of the free-rolling test (means over the averaging window; SI units).
+struct FreeRollingResult {
+  double load = 0.0;                ///< N
+  double speed = 0.0;               ///< v0, m/s
+  double spin_rate = 0.0;           ///< omega_0, rad/s
+  double effective_radius = 0.0;    ///< r_e0 = v0 / omega_0, m
+  double centre_height = 0.0;       ///< wheel centre above the road, m
+  double longitudinal_force = 0.0;  ///< Fx, road on tire, N (the rolling resistance, negative)
+  double normal_force = 0.0;        ///< sum N, N
+  double contact_patch_length = 0.0;  ///< m
+  std::vector<double> time;         ///< s, every accepted step
+  std::vector<double> spin_history; ///< omega at each accepted step, rad/s
+  integrate::RunResult run;
+  integrate::IntegratorStatistics statistics;
+};
+
+/// Runs the free-rolling test from the loaded state `at` (rig.contact_model(true), the
+/// fixed road of the rig moving at -speed along x).
+/// A failed integration keeps the history so far and its means (result.run says when and why).
+/// \throws ArgumentError for bad options
+template <element::ElementFormulation E>
+FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const FreeRollingOptions& options = {}) {
+  require_argument(std::isfinite(options.speed) && options.speed > 0.0, "FreeRollingOptions.speed [m/s]", options.speed,
+                   "> 0");
+  require_argument(options.duration > 0.0, "FreeRollingOptions.duration [s]", options.duration, "> 0");
+  require_argument(options.averaging_window > 0.0 && options.averaging_window < options.duration,
+                   "FreeRollingOptions.averaging_window [s]", options.averaging_window, "in (0, duration)");
+  contact::ContactData contact_data(rig.contact_model(true).layout);
+  road::Ground ground = rig.ground();  // at rest while the anchors are set, then pulled
+  using System = typename RigTire<E>::System;
+  System system(rig.model(), rig.data(), tire::RimSupport::free_rolling(detail::rest_pose(), -at.load),
+                rig.contact_model(true), contact_data, ground);
+  const VectorX q0 = system.system_coordinates(at.q);
+  system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
+  ground.velocity = Vector3(-options.speed, 0.0, 0.0);  // the Ground pulled backwards: the wheel rolls forward
+
+  const Eigen::Index spin = system.size() - 1, height = system.size() - 2;  // free rolling: z, then pi_y
+  VectorX q_dot0 = VectorX::Zero(q0.size());
+  q_dot0[spin] = options.speed / at.centre_height;
+  integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0, q_dot0);
+
+  FreeRollingResult result;
+  result.load = at.load;
+  result.speed = options.speed;
+  const double window_start = options.duration - options.averaging_window;
+  double weight = 0.0;
+  double previous_time = 0.0;
+  simulation.add_observer([&](double t, const VectorX& q, const VectorX& q_dot) {
+    result.time.push_back(t);
+    result.spin_history.push_back(q_dot[spin]);
+    // Time-weighted means over [window_start, duration] (steps may differ in length).
+    const double dt = t - std::max(previous_time, window_start);
+    previous_time = t;
+    if (dt <= 0.0) return;
+    weight += dt;
+    result.spin_rate += dt * q_dot[spin];
+    result.centre_height += dt * (q[height] - rig.road_height());
+    result.longitudinal_force += dt * contact_data.totals.force.x();
+    result.normal_force += dt * contact_data.totals.normal_force;
+    result.contact_patch_length += dt * contact_data.totals.patch_length;
+  });
+  result.run = simulation.run_to(options.duration);
+  result.statistics = simulation.integrator().statistics();
+  if (weight > 0.0) {
+    for (double* mean : {&result.spin_rate, &result.centre_height, &result.longitudinal_force, &result.normal_force,
+                         &result.contact_patch_length})
+      *mean /= weight;
+    result.effective_radius = options.speed / result.spin_rate;
+  }
+  return result;
+}
+
+} // namespace fetire::rig
