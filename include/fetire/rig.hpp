@@ -8,4 +8,5 @@
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
 #include "fetire/rig/free_rolling.hpp"
+#include "fetire/rig/slip_tests.hpp"
 #include "fetire/rig/bounce_test.hpp"

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <variant>
 
 #include "fetire/io/tire_file.hpp"
 
@@ -95,7 +96,8 @@ TEST_CASE("rig free rolling (33.3.13.6): the effective radius lies between the l
   WARN("free rolling at " << rolling.speed << " m/s, " << rolling.load << " N: omega_0 " << rolling.spin_rate
        << " rad/s, r_e0 " << rolling.effective_radius << " m, loaded radius " << loaded.centre_height
        << " m at rest / " << rolling.centre_height << " m rolling, R0 " << unloaded_radius << " m, Fx "
-       << rolling.longitudinal_force << " N, N " << rolling.normal_force << " N, patch "
+       << rolling.longitudinal_force << " N, Fy " << rolling.lateral_force << " N, Mz " << rolling.aligning_moment
+       << " N m, N " << rolling.normal_force << " N, patch "
        << 1e3 * rolling.contact_patch_length << " mm; " << rolling.statistics.steps << " steps, "
        << rolling.statistics.factorizations << " factorizations");
   CHECK(rolling.effective_radius > rolling.centre_height);
@@ -189,4 +191,88 @@ TEST_CASE("hub joint (33.3.1.2.1): a spring holds the wheel where it balances th
   // compliance, so within 2 %.
   CHECK(period == Approx(1.0 / (frequency * std::sqrt(1.0 - damping_ratio * damping_ratio))).epsilon(0.02));
   CHECK(measured_ratio == Approx(damping_ratio).epsilon(0.1));
+}
+
+TEST_CASE("rig slip program: levels, windows and the control's smooth steps", "[rig][fast]") {
+  rig::SlipProgram program{2.5, 1.0, 0.1, 0.3, 0.1, 0.2};
+  const std::vector<double> levels = program.levels();
+  REQUIRE(levels.size() == 3);
+  CHECK(levels[2] == 2.5);
+  CHECK(program.end_time() == Approx(0.2 + 3 * 0.4));
+  CHECK(program.window(1).first == Approx(0.2 + 0.8 - 0.1));
+  const tire::TimeFunction control = program.control(2.0);
+  CHECK(control(0.1).value == 0.0);
+  CHECK(control(0.25).value == Approx(2.0 * 0.5));           // half-way through the first transition
+  CHECK(control(0.5).value == Approx(2.0 * 1.0));            // first hold
+  CHECK(control(0.65).value == Approx(2.0 * 1.5));           // half-way to the second level
+  CHECK(control(5.0).value == Approx(2.0 * 2.5));            // after the program: its last level
+  CHECK_THROWS_AS((rig::SlipProgram{1.0, 0.5, 0.1, 0.1, 0.2, 0.0}.validate()), ArgumentError);  // window > hold
+}
+
+namespace {
+
+/// The bundled tire made mirror-symmetric about its mid-plane: every ply at an angle other
+/// than 0 or 90 degrees (the +-20 degree steel belts) turned to 0. The angle-ply belts make the
+/// bundled tire itself asymmetric: rolling straight it has a ply-steer force (Fy = 110 N at
+/// 3 kN on 12 x 60, the free-rolling test), so Fy(-alpha) = -Fy(alpha) holds only about that offset.
+TireDescription mirror_symmetric(TireDescription tire) {
+  for (MaterialZone& zone : tire.zones)
+    for (material::Layer& layer : zone.layers)
+      std::visit(
+          [](auto& ply) {
+            if constexpr (requires { ply.angle; })
+              if (std::abs(std::remainder(ply.angle, 0.5 * M_PI)) > 1e-9) ply.angle = 0.0;
+          },
+          layer);
+  return tire;
+}
+
+} // namespace
+
+TEST_CASE("rig lateral slip (33.3.13.8): on a mirror-symmetric tire Fy and Mz antisymmetric in alpha, |Fy| rising "
+          "and below f0 N, the pneumatic trail falling",
+          "[rig][slow]") {
+  rig::RigTireOptions options;
+  options.segments = 12;
+  options.sections = 60;
+  rig::RigTire<> tire(mirror_symmetric(io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json")), options);
+  const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
+  rig::FreeRollingOptions free;
+  free.duration = 0.15;
+  free.averaging_window = 0.05;
+  const rig::FreeRollingResult rolling = rig::free_rolling(tire, loaded, free);
+  REQUIRE(rolling.run.completed);
+  WARN("mirror-symmetric tire rolling straight: Fy " << rolling.lateral_force << " N, Mz " << rolling.aligning_moment
+       << " N m, r_e0 " << rolling.effective_radius << " m");
+  rig::LateralSlipOptions lateral;
+  lateral.effective_radius = rolling.effective_radius;
+  lateral.program = rig::SlipProgram{2.0, 1.0, 0.05, 0.15, 0.05, 0.0};
+  lateral.settle_time = 0.1;
+  const rig::LateralSlipCurve left = rig::lateral_slip_test(tire, loaded, lateral);
+  lateral.direction = -1.0;
+  const rig::LateralSlipCurve right = rig::lateral_slip_test(tire, loaded, lateral);
+  REQUIRE(left.run.completed);
+  REQUIRE(right.run.completed);
+  REQUIRE(left.alpha_deg.size() == 2);
+  REQUIRE(right.alpha_deg.size() == 2);
+  const double f0 = tire.description().contact.f0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    WARN("alpha +-" << left.alpha_deg[i] << " deg: Fy " << left.lateral_force[i] << " / " << right.lateral_force[i]
+         << " N, Mz " << left.aligning_moment[i] << " / " << right.aligning_moment[i] << " N m, Fx "
+         << left.longitudinal_force[i] << " / " << right.longitudinal_force[i] << " N, N " << left.normal_force[i]
+         << " N, w_y " << left.wear_index[i] << " / " << right.wear_index[i] << "; " << left.statistics.steps
+         << " steps, " << left.statistics.factorizations << " factorizations");
+    CHECK(std::abs(left.lateral_force[i] + right.lateral_force[i]) < 0.05 * std::abs(left.lateral_force[i]));
+    CHECK(std::abs(left.aligning_moment[i] + right.aligning_moment[i]) < 0.05 * std::abs(left.aligning_moment[i]));
+    CHECK(std::abs(left.lateral_force[i]) < 1.02 * f0 * left.normal_force[i]);
+    CHECK(std::abs(left.normal_force[i] - 3000.0) < 0.01 * 3000.0);
+    CHECK(left.wear_index[i] >= 0.0);
+    // The same sign at both angles: one cornering stiffness.
+    CHECK(left.lateral_force[i] * left.lateral_force[0] > 0.0);
+  }
+  CHECK(std::abs(left.lateral_force[1]) > std::abs(left.lateral_force[0]));
+  const double trail_1 = left.aligning_moment[0] / left.lateral_force[0];
+  const double trail_2 = left.aligning_moment[1] / left.lateral_force[1];
+  INFO("pneumatic trail -Mz/Fy: " << -trail_1 << " m at 1 deg, " << -trail_2 << " m at 2 deg");
+  CHECK(std::abs(trail_2) < std::abs(trail_1));
 }

@@ -48,6 +48,8 @@ struct FreeRollingResult {
   double effective_radius = 0.0;    ///< r_e0 = v0 / omega_0, m
   double centre_height = 0.0;       ///< wheel centre above the road, m
   double longitudinal_force = 0.0;  ///< Fx, road on tire, N (the rolling resistance, negative)
+  double lateral_force = 0.0;       ///< Fy, road on tire, N (at zero yaw and camber: ply steer and conicity)
+  double aligning_moment = 0.0;     ///< Mz about the vertical through the wheel centre, N m
   double normal_force = 0.0;        ///< sum N, N
   double contact_patch_length = 0.0;  ///< m
   std::vector<double> time;         ///< s, every accepted step
@@ -67,6 +69,7 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
   require_argument(options.duration > 0.0, "FreeRollingOptions.duration [s]", options.duration, "> 0");
   require_argument(options.averaging_window > 0.0 && options.averaging_window < options.duration,
                    "FreeRollingOptions.averaging_window [s]", options.averaging_window, "in (0, duration)");
+  rig.reset_element_frames();
   contact::ContactData contact_data(rig.contact_model(true).layout);
   road::Ground ground = rig.ground();  // at rest while the anchors are set, then pulled
   using System = typename RigTire<E>::System;
@@ -98,14 +101,16 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
     result.spin_rate += dt * q_dot[spin];
     result.centre_height += dt * (q[height] - rig.road_height());
     result.longitudinal_force += dt * contact_data.totals.force.x();
+    result.lateral_force += dt * contact_data.totals.force.y();
+    result.aligning_moment += dt * contact_data.totals.moment.z();
     result.normal_force += dt * contact_data.totals.normal_force;
     result.contact_patch_length += dt * contact_data.totals.patch_length;
   });
   result.run = simulation.run_to(options.duration);
   result.statistics = simulation.integrator().statistics();
   if (weight > 0.0) {
-    for (double* mean : {&result.spin_rate, &result.centre_height, &result.longitudinal_force, &result.normal_force,
-                         &result.contact_patch_length})
+    for (double* mean : {&result.spin_rate, &result.centre_height, &result.longitudinal_force, &result.lateral_force,
+                         &result.aligning_moment, &result.normal_force, &result.contact_patch_length})
       *mean /= weight;
     result.effective_radius = options.speed / result.spin_rate;
   }

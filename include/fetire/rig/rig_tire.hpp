@@ -62,6 +62,13 @@ public:
   const contact::ContactModel<Law>& contact_model(bool friction = true) const { return friction ? contact_ : frictionless_; }
   /// The fixed flat road (the ground at rest).
   const road::Ground& ground() const { return ground_; }
+  /// Starts every element's frame solve (33.2) from its reference placement again. The frames
+  /// are warm-started from the last evaluation; a test that starts from a state far from it
+  /// (the loaded state at rest, after a rolling test turned the wheel by radians) would leave
+  /// the frame Newton too far away to converge. Every rig test calls it first.
+  void reset_element_frames() {
+    for (std::size_t e = 0; e < data_.elements.size(); ++e) data_.elements[e] = typename E::Data(model_.elements[e]);
+  }
   /// Half the tread's overall diameter, m.
   double overall_radius() const { return 0.5 * description_.tread.overall_diameter; }
   /// Height of the road surface, m (the rim centre at rest is at 0).

@@ -107,6 +107,7 @@ template <element::ElementFormulation E>
 LoadedState loaded_equilibrium(RigTire<E>& rig, double load, const StaticTestOptions& options = {},
                                const VectorX* start = nullptr) {
   require_argument(std::isfinite(load) && load > 0.0, "rig load [N]", load, "> 0");
+  rig.reset_element_frames();
   contact::ContactData contact_data(rig.contact_model(false).layout);
   typename RigTire<E>::System system(rig.model(), rig.data(), tire::RimSupport::vertical_load(detail::rest_pose(), -load),
                                      rig.contact_model(false), contact_data, rig.ground());
