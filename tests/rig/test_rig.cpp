@@ -128,7 +128,7 @@ TEST_CASE("rig controls: the smooth step holds its ends, passes the middle, and 
   CHECK_THROWS_AS(rig::step_control(1.0, 0.0, 1.0, 1.0), ArgumentError);
 }
 
-TEST_CASE("hub joint (33.3.1.2.1): a spring holds the wheel where it balances the load; the wheel on a spring "
+TEST_CASE("hub joint (33.3.1.2.1): a spring holds the wheel where it balances the load, and the wheel on a spring "
           "and damper in the air oscillates at sqrt(k / m) with the damping ratio d / (2 sqrt(k m))",
           "[rig][slow]") {
   rig::RigTireOptions options;
