@@ -15,6 +15,20 @@
 
 using namespace fetire;
 
+namespace {
+
+TireDescription bundled_tire() { return io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json"); }
+
+/// `tire` on the rig at a coarse mesh (returned in place: RigTire is not movable).
+rig::RigTire<> on_rig(TireDescription tire, std::size_t segments, std::size_t sections) {
+  rig::RigTireOptions options;
+  options.segments = segments;
+  options.sections = sections;
+  return rig::RigTire<>(std::move(tire), options);
+}
+
+} // namespace
+
 TEST_CASE("rig sticking factor: a uniform square patch gives the mean distance from its centre", "[rig][fast]") {
   // Mean distance of a uniform square of side a from its centre: a (sqrt 2 + asinh 1) / 6.
   const int n = 200;
@@ -39,12 +53,9 @@ TEST_CASE("rig sticking factor: a uniform square patch gives the mean distance f
 TEST_CASE("rig static tests: loads carried, deflection and patch rising, Kz = slope of the deflection curve, "
           "antisymmetric shift responses",
           "[rig][slow]") {
-  rig::RigTireOptions options;
   // 60 sections (34 mm elements, the bundled default): with 24 the flat bottom facet of the
   // 24-gon (86 mm) decides the patch length, which then does not grow with load.
-  options.segments = 12;
-  options.sections = 60;
-  rig::RigTire<> tire(io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json"), options);
+  rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
   const std::vector<double> loads{2000.0, 3000.0, 4000.0};
   const rig::StaticSeries series = rig::static_series(tire, loads);
 
@@ -85,10 +96,7 @@ TEST_CASE("rig static tests: loads carried, deflection and patch rising, Kz = sl
 }
 
 TEST_CASE("rig free rolling (33.3.13.6): the effective radius lies between the loaded radius and R0", "[rig][slow]") {
-  rig::RigTireOptions options;
-  options.segments = 12;
-  options.sections = 60;
-  rig::RigTire<> tire(io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json"), options);
+  rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
   const double unloaded_radius = rig::minimum_load_equilibrium(tire).centre_height;
   const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
   const rig::FreeRollingResult rolling = rig::free_rolling(tire, loaded);
@@ -131,10 +139,7 @@ TEST_CASE("rig controls: the smooth step holds its ends, passes the middle, and 
 TEST_CASE("hub joint (33.3.1.2.1): a spring holds the wheel where it balances the load, and the wheel on a spring "
           "and damper in the air oscillates at sqrt(k / m) with the damping ratio d / (2 sqrt(k m))",
           "[rig][slow]") {
-  rig::RigTireOptions options;
-  options.segments = 8;
-  options.sections = 24;
-  rig::RigTire<> tire(io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json"), options);
+  rig::RigTire<> tire = on_rig(bundled_tire(), 8, 24);
   const road::Ground far_road = road::fixed_ground(std::make_shared<road::FlatRoad>(-10.0));  // never touched
   contact::ContactData contact_data(tire.contact_model().layout);
   const double wheel_mass = tire.model().shell_mass + tire.description().rim.mass;
@@ -232,10 +237,7 @@ TireDescription mirror_symmetric(TireDescription tire) {
 TEST_CASE("rig lateral slip (33.3.13.8): on a mirror-symmetric tire Fy and Mz antisymmetric in alpha, |Fy| rising "
           "and below f0 N, the pneumatic trail falling",
           "[rig][slow]") {
-  rig::RigTireOptions options;
-  options.segments = 12;
-  options.sections = 60;
-  rig::RigTire<> tire(mirror_symmetric(io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json")), options);
+  rig::RigTire<> tire = on_rig(mirror_symmetric(bundled_tire()), 12, 60);
   const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
   rig::FreeRollingOptions free;
   free.duration = 0.15;
