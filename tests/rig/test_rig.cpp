@@ -2,14 +2,18 @@
 // of 33.3.14.1): loads carried, deflection and patch growing with load, Kz equal to the
 // slope of the deflection-load curve, the shift and turn responses antisymmetric for the
 // symmetric tire, and the sticking factor against the closed form for a uniform square.
-// Free rolling (33.3.13.6): the effective radius between the loaded radius and R0. One
-// translation unit (the element code compiles slowly).
+// Free rolling (33.3.13.6): the effective radius between the loaded radius and R0. The slip
+// tests, the standing turn, driving forward and the automatic series. One translation unit
+// (the element code compiles slowly).
 #include "fetire/rig.hpp"  // the umbrella with its parts
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <sstream>
+#include <string>
 #include <variant>
+#include <vector>
 
 #include "fetire/io/tire_file.hpp"
 
@@ -277,4 +281,200 @@ TEST_CASE("rig lateral slip (33.3.13.8): on a mirror-symmetric tire Fy and Mz an
   const double trail_2 = left.aligning_moment[1] / left.lateral_force[1];
   INFO("pneumatic trail -Mz/Fy: " << -trail_1 << " m at 1 deg, " << -trail_2 << " m at 2 deg");
   CHECK(std::abs(trail_2) < std::abs(trail_1));
+}
+
+TEST_CASE("rig longitudinal slip program: the prescribed spin rate is v0 / (r_e0 (1 - s_x)) and the angle its "
+          "integral",
+          "[rig][fast]") {
+  const rig::SlipProgram program{6.0, 2.0, 0.05, 0.1, 0.05, 0.1};
+  const double speed = 4.0, radius = 0.31, angle0 = 0.2;
+  const tire::TimeFunction spin = rig::spin_for_slip(program, speed, radius, angle0);
+  const tire::TimeFunction slip = program.control(0.01);
+  CHECK(spin(0.0).value == angle0);
+  CHECK(spin(0.05).rate == Approx(speed / radius));
+  // Trapezoidal integral of the rate on a fine grid against the angle, and rates against
+  // the slip, through transitions and holds.
+  double angle = angle0;
+  const double dt = 1e-5;
+  for (double t = 0.0; t < program.end_time() + 0.05 - 0.5 * dt; t += dt) {
+    angle += 0.5 * dt * (spin(t).rate + spin(t + dt).rate);
+    if (std::fmod(t + dt, 0.01) < dt) {
+      INFO("t = " << t + dt);
+      CHECK(spin(t + dt).value == Approx(angle).epsilon(1e-9));
+      CHECK(spin(t + dt).rate == Approx(speed / (radius * (1.0 - slip(t + dt).value))).epsilon(1e-12));
+    }
+  }
+  const double e = 1e-6;
+  for (const double t : {0.12, 0.14, 0.27, 0.5}) {
+    CHECK(spin(t).acceleration == Approx((spin(t + e).rate - spin(t - e).rate) / (2 * e)).epsilon(1e-6));
+  }
+  CHECK_THROWS_AS(rig::spin_for_slip(rig::SlipProgram{100.0, 10.0, 0.1, 0.1, 0.1, 0.0}, speed, radius, 0.0),
+                  ArgumentError);
+}
+
+TEST_CASE("rig longitudinal slip (33.3.13.7): Fx positive, rising with s_x and below f0 N, the load carried, the "
+          "wear index positive",
+          "[rig][slow]") {
+  rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
+  const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
+  rig::FreeRollingOptions free;
+  free.duration = 0.15;
+  free.averaging_window = 0.05;
+  const rig::FreeRollingResult rolling = rig::free_rolling(tire, loaded, free);
+  REQUIRE(rolling.run.completed);
+  rig::LongitudinalSlipOptions options;
+  options.effective_radius = rolling.effective_radius;
+  options.program = rig::SlipProgram{3.0, 1.0, 0.05, 0.1, 0.05, 0.0};
+  options.settle_time = 0.05;
+  const rig::LongitudinalSlipCurve curve = rig::longitudinal_slip_test(tire, loaded, options);
+  REQUIRE(curve.run.completed);
+  REQUIRE(curve.slip_percent.size() == 3);
+  const double f0 = tire.description().contact.f0;
+  for (std::size_t i = 0; i < curve.slip_percent.size(); ++i) {
+    WARN("s_x " << curve.slip_percent[i] << " %: Fx " << curve.longitudinal_force[i] << " N, Fy "
+         << curve.lateral_force[i] << " N, Mz " << curve.aligning_moment[i] << " N m, N " << curve.normal_force[i]
+         << " N, FrPower " << curve.friction_power[i] << " W, w_x " << curve.wear_index[i] << "; "
+         << curve.statistics.steps << " steps, " << curve.statistics.factorizations << " factorizations");
+    CHECK(curve.longitudinal_force[i] > 0.0);
+    CHECK(curve.longitudinal_force[i] < 1.02 * f0 * curve.normal_force[i]);
+    CHECK(std::abs(curve.normal_force[i] - 3000.0) < 0.01 * 3000.0);
+    CHECK(curve.wear_index[i] > 0.0);
+    if (i > 0) CHECK(curve.longitudinal_force[i] > curve.longitudinal_force[i - 1]);
+  }
+}
+
+TEST_CASE("rig standing wheel turn (33.3.14.4): the largest yaw moment agrees with k_mz f0 N within 10 %",
+          "[rig][slow]") {
+  rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
+  const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
+  const double k_mz = rig::detail::sticking_factor(loaded.bristles);
+  const double estimate = k_mz * tire.description().contact.f0 * loaded.load;
+  const rig::StandingTurnResult turn = rig::standing_turn(tire, loaded);
+  REQUIRE(turn.run.completed);
+  // The moment levels off: its value at the end of the turn is near the maximum.
+  WARN("standing turn at 3 kN: max |Mz| " << turn.max_yaw_moment << " N m at " << turn.angle_at_max * 180.0 / M_PI
+       << " deg, at the end " << turn.yaw_moment.back() << " N m; k_mz f0 N = " << estimate << " N m (k_mz " << k_mz
+       << " m); " << turn.statistics.steps << " steps, " << turn.statistics.factorizations << " factorizations");
+  CHECK(turn.max_yaw_moment == Approx(estimate).epsilon(0.10));
+  CHECK(std::abs(turn.yaw_moment.back()) > 0.9 * turn.max_yaw_moment);
+  // The road resists the turn: the moment opposes the positive yaw.
+  CHECK(turn.yaw_moment.back() < 0.0);
+}
+
+TEST_CASE("rig drive forward (33.3.13.5): driven by a torque, the wheel reaches the speed where the damper's force "
+          "balances the traction",
+          "[rig][slow]") {
+  rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
+  const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
+  rig::DriveForwardOptions options;
+  options.traction_torque = 50.0;
+  options.longitudinal_damping = 500.0;
+  options.duration = 0.4;
+  const rig::DriveForwardResult drive = rig::drive_forward(tire, loaded, options);
+  REQUIRE(drive.run.completed);
+  // Means over the last 0.1 s.
+  double speed = 0.0, spin = 0.0, force = 0.0;
+  int count = 0;
+  for (std::size_t k = 0; k < drive.time.size(); ++k)
+    if (drive.time[k] > options.duration - 0.1) {
+      speed += drive.speed[k];
+      spin += drive.spin_rate[k];
+      force += drive.longitudinal_force[k];
+      ++count;
+    }
+  REQUIRE(count > 0);
+  speed /= count;
+  spin /= count;
+  force /= count;
+  WARN("drive forward, 50 N m, d_x 500 N s/m: v " << speed << " m/s, omega " << spin << " rad/s, v / omega "
+       << speed / spin << " m, Fx " << force << " N, d_x v " << options.longitudinal_damping * speed << " N, Fx r / T "
+       << force * loaded.centre_height / options.traction_torque << "; " << drive.statistics.steps << " steps");
+  CHECK(speed > 0.0);
+  // The hub's force balance: the damper carries the road's traction.
+  CHECK(options.longitudinal_damping * speed == Approx(force).epsilon(0.02));
+  // The torque balance about the axle: the traction's lever is about the loaded radius (the
+  // rest is rolling resistance), and a driven wheel rolls with v / omega below r_e0 ~ its height.
+  CHECK(force * loaded.centre_height / options.traction_torque == Approx(1.0).epsilon(0.1));
+  CHECK(speed / spin < tire.overall_radius());
+}
+
+TEST_CASE("rig series (33.3.14.1): per load every test in order; slip and cornering stiffness positive and rising "
+          "with load, |F| <= f0 N, Mz peaking at a smaller angle than Fy, r_e0 between loaded radius and R0; "
+          "interrupted after one load and resumed, the finished load kept",
+          "[rig][slow]") {
+  rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
+  rig::SeriesOptions options;
+  options.loads = {2000.0, 4000.0};
+  options.speed = 4.0;
+  options.free_rolling_time = 0.1;
+  options.free_rolling_window = 0.04;
+  options.settle_time = 0.05;
+  options.longitudinal = rig::SlipProgram{2.0, 1.0, 0.04, 0.08, 0.04, 0.0};
+  options.lateral = rig::SlipProgram{10.0, 2.0, 0.04, 0.1, 0.04, 0.0};
+  options.standing_turn = false;  // its own test above
+
+  // Interrupted once the second load's tests begin: the first load is finished and kept.
+  std::vector<std::string> seen;
+  bool stop = false;
+  const rig::SeriesProgress progress = [&](double load, rig::SeriesTest test, double) {
+    const std::string name = std::to_string(static_cast<int>(load)) + " " + rig::series_test_name(test);
+    if (seen.empty() || seen.back() != name) seen.push_back(name);
+    if (load == 4000.0) stop = true;
+  };
+  const rig::SeriesResult first = rig::run_series(tire, options, progress, [&] { return stop; });
+  CHECK_FALSE(first.completed);
+  REQUIRE(first.loads.size() == 1);
+  INFO("stopped: " << first.message);
+  CHECK(first.message.find("interrupted") != std::string::npos);
+  // The manual's order.
+  REQUIRE(seen.size() >= 5);
+  CHECK(seen[0] == "0 minimum-load equilibrium (R0)");
+  CHECK(seen[1] == "2000 equilibrium and static stiffnesses");
+  CHECK(seen[2] == "2000 free rolling (r_e0)");
+  CHECK(seen[3] == "2000 Fy, Mz (alpha)");
+  CHECK(seen[4] == "2000 Fx (s_x)");
+
+  stop = false;
+  const rig::SeriesResult series = rig::run_series(tire, options, {}, {}, first.loads, first.unloaded_radius);
+  REQUIRE(series.completed);
+  REQUIRE(series.loads.size() == 2);
+  CHECK(series.loads[0].lateral.lateral_force == first.loads[0].lateral.lateral_force);  // kept, not rerun
+
+  const double f0 = tire.description().contact.f0;
+  std::vector<double> cornering, slip_stiffness;
+  for (const rig::LoadResult& r : series.loads) {
+    const rig::LateralSlipCurve& lat = r.lateral;
+    const rig::LongitudinalSlipCurve& lon = r.longitudinal;
+    REQUIRE(lat.alpha_deg.size() == 5);
+    REQUIRE(lon.slip_percent.size() == 2);
+    // Initial slopes from the first level (the free-rolling offsets taken out). The wheel
+    // turned to positive alpha (left) is pushed to the left: Fy > 0, and Mz < 0 aligns it.
+    cornering.push_back((lat.lateral_force[0] - r.free_rolling.lateral_force) / (lat.alpha_deg[0] * M_PI / 180.0));
+    slip_stiffness.push_back((lon.longitudinal_force[0] - r.free_rolling.longitudinal_force) /
+                             (0.01 * lon.slip_percent[0]));
+    std::ostringstream curve;
+    for (std::size_t i = 0; i < lat.alpha_deg.size(); ++i)
+      curve << " [" << lat.alpha_deg[i] << " deg: Fy " << lat.lateral_force[i] << " Mz " << lat.aligning_moment[i]
+            << " w_y " << lat.wear_index[i] << "]";
+    WARN("series " << r.load << " N: r_e0 " << r.free_rolling.effective_radius << " m, loaded radius "
+         << r.statics.centre_height << " m, R0 " << series.unloaded_radius << " m, Fx(1 %) "
+         << lon.longitudinal_force[0] << " N, Fx(2 %) " << lon.longitudinal_force[1] << " N;" << curve.str());
+    CHECK(r.free_rolling.effective_radius > r.statics.centre_height);
+    CHECK(r.free_rolling.effective_radius < series.unloaded_radius);
+    std::size_t fy_peak = 0, mz_peak = 0;
+    for (std::size_t i = 0; i < lat.alpha_deg.size(); ++i) {
+      CHECK(std::abs(lat.lateral_force[i]) < 1.02 * f0 * lat.normal_force[i]);
+      if (std::abs(lat.lateral_force[i]) > std::abs(lat.lateral_force[fy_peak])) fy_peak = i;
+      if (std::abs(lat.aligning_moment[i]) > std::abs(lat.aligning_moment[mz_peak])) mz_peak = i;
+    }
+    for (std::size_t i = 0; i < lon.slip_percent.size(); ++i)
+      CHECK(std::abs(lon.longitudinal_force[i]) < 1.02 * f0 * lon.normal_force[i]);
+    CHECK(lat.alpha_deg[mz_peak] < lat.alpha_deg[fy_peak]);
+  }
+  INFO("cornering stiffness " << cornering[0] << " / " << cornering[1] << " N/rad, slip stiffness "
+       << slip_stiffness[0] << " / " << slip_stiffness[1] << " N");
+  CHECK(cornering[0] > 0.0);
+  CHECK(slip_stiffness[0] > 0.0);
+  CHECK(cornering[1] > cornering[0]);
+  CHECK(slip_stiffness[1] > slip_stiffness[0]);
 }

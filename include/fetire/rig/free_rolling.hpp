@@ -14,6 +14,7 @@
 #include "fetire/core/error.hpp"
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/integrate/simulation.hpp"
+#include "fetire/rig/monitor.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
 #include "fetire/road/ground.hpp"
@@ -60,10 +61,11 @@ struct FreeRollingResult {
 
 /// Runs the free-rolling test from the loaded state `at` (rig.contact_model(true), the
 /// fixed road of the rig moving at -speed along x).
-/// A failed integration keeps the history so far and its means (result.run says when and why).
+/// A failed or interrupted run keeps the history so far and its means (result.run says when and why).
 /// \throws ArgumentError for bad options
 template <element::ElementFormulation E>
-FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const FreeRollingOptions& options = {}) {
+FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const FreeRollingOptions& options = {},
+                               const TestMonitor& monitor = {}) {
   require_argument(std::isfinite(options.speed) && options.speed > 0.0, "FreeRollingOptions.speed [m/s]", options.speed,
                    "> 0");
   require_argument(options.duration > 0.0, "FreeRollingOptions.duration [s]", options.duration, "> 0");
@@ -83,6 +85,7 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
   VectorX q_dot0 = VectorX::Zero(q0.size());
   q_dot0[spin] = options.speed / at.centre_height;
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0, q_dot0);
+  detail::attach(simulation, monitor);
 
   FreeRollingResult result;
   result.load = at.load;

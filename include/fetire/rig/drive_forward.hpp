@@ -1,0 +1,81 @@
+#pragma once
+/// \file
+/// The wheel driven forward by a constant torque (33.3.13.5, the manual's "Drive forward"
+/// macro): the Ground at rest (v0 = 0), the hub free along x with the linear damper d_x that
+/// limits the speed, free in height under the load, its spin free under the traction torque;
+/// lateral shift, camber and yaw held at zero. From the load equilibrium at rest the speeds
+/// rise to where the damper's force d_x v balances the road's traction Fx.
+
+#include <cmath>
+#include <vector>
+
+#include "fetire/contact/road_contact.hpp"
+#include "fetire/core/error.hpp"
+#include "fetire/integrate/generalized_alpha.hpp"
+#include "fetire/integrate/simulation.hpp"
+#include "fetire/rig/free_rolling.hpp"
+#include "fetire/rig/monitor.hpp"
+#include "fetire/rig/rig_tire.hpp"
+#include "fetire/rig/static_tests.hpp"
+#include "fetire/tire/tire_system.hpp"
+
+namespace fetire::rig {
+
+struct DriveForwardOptions {
+  double traction_torque = 50.0;      ///< N m about +y (drives forward)
+  double longitudinal_damping = 500;  ///< d_x, N s/m (> 0)
+  double duration = 0.4;              ///< s
+  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
+};
+
+struct DriveForwardResult {
+  double load = 0.0;               ///< N
+  std::vector<double> time;        ///< s, every accepted step
+  std::vector<double> speed;       ///< hub speed along x, m/s
+  std::vector<double> spin_rate;   ///< omega, rad/s
+  std::vector<double> longitudinal_force;  ///< Fx, road on tire, N
+  integrate::RunResult run;
+  integrate::IntegratorStatistics statistics;
+};
+
+/// Drives the wheel from the load equilibrium `at` (see the file comment). A failed or
+/// interrupted run keeps its history.
+/// \throws ArgumentError for bad options
+template <element::ElementFormulation E>
+DriveForwardResult drive_forward(RigTire<E>& rig, const LoadedState& at, const DriveForwardOptions& options = {},
+                                 const TestMonitor& monitor = {}) {
+  require_argument(std::isfinite(options.traction_torque), "DriveForwardOptions.traction_torque [N m]",
+                   options.traction_torque, "finite");
+  require_argument(options.longitudinal_damping > 0.0, "DriveForwardOptions.longitudinal_damping [N s/m]",
+                   options.longitudinal_damping, "> 0 (it limits the speed)");
+  require_argument(options.duration > 0.0, "DriveForwardOptions.duration [s]", options.duration, "> 0");
+  rig.reset_element_frames();
+  contact::ContactData contact_data(rig.contact_model(true).layout);
+  tire::RimSupport support = tire::RimSupport::free_rolling(detail::rest_pose(), -at.load);
+  support.held[0] = false;
+  support.damping[0] = options.longitudinal_damping;
+  support.applied[4] = options.traction_torque;
+  using System = typename RigTire<E>::System;
+  System system(rig.model(), rig.data(), support, rig.contact_model(true), contact_data, rig.ground());
+  const VectorX q0 = system.system_coordinates(at.q);
+  system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
+  integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0,
+                                                                        VectorX::Zero(q0.size()));
+  detail::attach(simulation, monitor);
+
+  const int rim = rig.model().rim_first();
+  DriveForwardResult result;
+  result.load = at.load;
+  simulation.add_observer([&](double t, const VectorX&, const VectorX& q_dot) {
+    const VectorX rates = system.wheel_rates(q_dot);
+    result.time.push_back(t);
+    result.speed.push_back(rates[rim + 0]);
+    result.spin_rate.push_back(rates[rim + 4]);
+    result.longitudinal_force.push_back(contact_data.totals.force.x());
+  });
+  result.run = simulation.run_to(options.duration);
+  result.statistics = simulation.integrator().statistics();
+  return result;
+}
+
+} // namespace fetire::rig

@@ -1,0 +1,202 @@
+#pragma once
+/// \file
+/// The automatic test series of the rig (33.3.14.1): R0 from the minimum-load equilibrium,
+/// then for each load in ascending order, in the manual's order, the load equilibrium and the
+/// static tests (deflection, patch length, Kx, Ky, Kz, Kaz, k_mz), free rolling (r_e0),
+/// Fy and Mz against alpha, Fx against s_x; after them the standing wheel's turn (M_z,max,
+/// which the manual compares with k_mz f0 N). Progress goes to an observer (load, test,
+/// fraction); a stop request ends the series at the next step, and the loads finished before
+/// it are kept whole: a later call with them as `finished` goes on from the next load
+/// (resume).
+
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fetire/core/error.hpp"
+#include "fetire/integrate/generalized_alpha.hpp"
+#include "fetire/rig/free_rolling.hpp"
+#include "fetire/rig/monitor.hpp"
+#include "fetire/rig/rig_tire.hpp"
+#include "fetire/rig/slip_tests.hpp"
+#include "fetire/rig/standing_turn.hpp"
+#include "fetire/rig/static_tests.hpp"
+
+namespace fetire::rig {
+
+/// The series' settings (the manual's numeric parameters, 33.3.14.2, in SI except the slips).
+struct SeriesOptions {
+  std::vector<double> loads{2000.0, 3000.0, 4000.0};  ///< N, ascending
+  double speed = 4.0;                                 ///< V, m/s, of tests 6-8
+  /// s_x in %: max, step, T_t, T_cx, T_a (the start is set by the series).
+  SlipProgram longitudinal{10.0, 2.0, 0.1, 0.3, 0.1, 0.0};
+  /// alpha in deg: max, step, T_t, T_cy, T_a.
+  SlipProgram lateral{8.0, 1.0, 0.1, 0.3, 0.1, 0.0};
+  double free_rolling_time = 0.25;    ///< s
+  double free_rolling_window = 0.1;   ///< T_a of free rolling, s
+  double settle_time = 0.1;           ///< rolling at zero slip before each slip program, s
+  bool standing_turn = true;          ///< run the standing wheel's turn after the slip tests
+  StandingTurnOptions turn;
+  StaticTestOptions statics;
+  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
+
+  /// \throws ArgumentError naming the bad setting
+  void validate(double tire_weight) const {
+    require_argument(!loads.empty(), "series loads", 0, "at least one load");
+    for (std::size_t i = 0; i < loads.size(); ++i)
+      require_argument(std::isfinite(loads[i]) && loads[i] > tire_weight && (i == 0 || loads[i] > loads[i - 1]),
+                       "series load " + std::to_string(i) + " [N]", loads[i],
+                       "ascending loads above the tire's weight (" + std::to_string(tire_weight) + " N)");
+    require_argument(std::isfinite(speed) && speed > 0.0, "series speed [m/s]", speed, "> 0");
+    longitudinal.validate();
+    require_argument(longitudinal.max < 100.0, "series max s_x [%]", longitudinal.max, "< 100");
+    lateral.validate();
+    require_argument(lateral.max < 90.0, "series max alpha [deg]", lateral.max, "< 90");
+    require_argument(free_rolling_time > 0.0, "series free rolling time [s]", free_rolling_time, "> 0");
+    require_argument(free_rolling_window > 0.0 && free_rolling_window < free_rolling_time,
+                     "series free rolling averaging window [s]", free_rolling_window, "in (0, free rolling time)");
+    require_argument(settle_time >= 0.0, "series settle time [s]", settle_time, ">= 0");
+  }
+};
+
+/// Everything the series measured at one load.
+struct LoadResult {
+  double load = 0.0;                  ///< N
+  StaticResult statics;
+  FreeRollingResult free_rolling;     ///< histories cleared (the means stay)
+  LateralSlipCurve lateral;
+  LongitudinalSlipCurve longitudinal;
+  bool turned = false;                ///< the standing turn ran
+  StandingTurnResult turn;            ///< histories cleared
+  /// k_mz f0 N: the manual's upper estimate of the turn's M_z,max (33.3.14.4), N m.
+  double max_yaw_moment_estimate = 0.0;
+};
+
+/// The series' tests, in order, as the progress observer names them.
+enum class SeriesTest { minimum_load, statics, free_rolling, lateral_slip, longitudinal_slip, standing_turn };
+
+inline const char* series_test_name(SeriesTest test) {
+  switch (test) {
+  case SeriesTest::minimum_load: return "minimum-load equilibrium (R0)";
+  case SeriesTest::statics: return "equilibrium and static stiffnesses";
+  case SeriesTest::free_rolling: return "free rolling (r_e0)";
+  case SeriesTest::lateral_slip: return "Fy, Mz (alpha)";
+  case SeriesTest::longitudinal_slip: return "Fx (s_x)";
+  case SeriesTest::standing_turn: return "standing wheel turn (Mz max)";
+  }
+  return "?";
+}
+
+/// Progress of the series: the load (N; 0 for the minimum-load equilibrium), the test, the
+/// fraction of that test done.
+using SeriesProgress = std::function<void(double load, SeriesTest test, double fraction)>;
+
+struct SeriesResult {
+  double unloaded_radius = 0.0;       ///< R0, m
+  std::vector<LoadResult> loads;      ///< the finished loads, ascending
+  bool completed = false;             ///< every load finished
+  std::string message;                ///< why the series stopped early (empty when completed)
+};
+
+namespace detail {
+
+/// A test's run that did not reach its end: the series stops there.
+inline bool stopped_early(const integrate::RunResult& run, SeriesResult& series, double load, SeriesTest test) {
+  if (run.completed) return false;
+  series.message = std::string(series_test_name(test)) + " at " + std::to_string(load) + " N stopped at t = " +
+                   std::to_string(run.time) + " s: " + run.message;
+  return true;
+}
+
+} // namespace detail
+
+/// Runs the series on `rig` (see the file comment). `finished` holds loads done by an earlier,
+/// interrupted call with the same settings (and its R0 as `finished_unloaded_radius`): they
+/// are kept and skipped. A stop request or a failed test ends the series after the loads
+/// finished before it (result.message says which test, when and why).
+/// \throws ArgumentError for bad options, or `finished` loads that are not the first of `options.loads`
+template <element::ElementFormulation E>
+SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const SeriesProgress& progress = {},
+                        const std::function<bool()>& stop_requested = {}, std::vector<LoadResult> finished = {},
+                        double finished_unloaded_radius = 0.0) {
+  options.validate(rig.tire_weight());
+  require_argument(finished.size() <= options.loads.size(), "finished loads", finished.size(),
+                   "at most the series' " + std::to_string(options.loads.size()));
+  for (std::size_t i = 0; i < finished.size(); ++i)
+    require_argument(std::abs(finished[i].load - options.loads[i]) <= 1e-9 * options.loads[i],
+                     "finished load " + std::to_string(i) + " [N]", finished[i].load,
+                     "the series' load " + std::to_string(options.loads[i]) + " N (resume with the same loads)");
+  const auto monitor_for = [&](double load, SeriesTest test) {
+    TestMonitor monitor;
+    if (progress) monitor.progress = [progress, load, test](double fraction) { progress(load, test, fraction); };
+    monitor.stop_requested = stop_requested;
+    return monitor;
+  };
+  const auto stop_now = [&] { return stop_requested && stop_requested(); };
+
+  SeriesResult series;
+  series.loads = std::move(finished);
+  if (progress) progress(0.0, SeriesTest::minimum_load, 0.0);
+  const LoadedState minimum = minimum_load_equilibrium(rig, options.statics);
+  series.unloaded_radius = series.loads.empty() ? minimum.centre_height : finished_unloaded_radius;
+  LoadedState previous = minimum;
+  for (std::size_t i = series.loads.size(); i < options.loads.size(); ++i) {
+    if (stop_now()) {
+      series.message = interrupted_message() + " before " + std::to_string(options.loads[i]) + " N";
+      return series;
+    }
+    const double load = options.loads[i];
+    LoadResult r;
+    r.load = load;
+    if (progress) progress(load, SeriesTest::statics, 0.0);
+    const LoadedState at = loaded_equilibrium(rig, load, options.statics, &previous.q);
+    r.statics = static_tests(rig, at, series.unloaded_radius, options.statics);
+    if (progress) progress(load, SeriesTest::statics, 1.0);
+
+    FreeRollingOptions free;
+    free.speed = options.speed;
+    free.duration = options.free_rolling_time;
+    free.averaging_window = options.free_rolling_window;
+    free.integrator = options.integrator;
+    r.free_rolling = free_rolling(rig, at, free, monitor_for(load, SeriesTest::free_rolling));
+    r.free_rolling.time.clear();
+    r.free_rolling.spin_history.clear();
+    if (detail::stopped_early(r.free_rolling.run, series, load, SeriesTest::free_rolling)) return series;
+
+    LateralSlipOptions lateral;
+    lateral.speed = options.speed;
+    lateral.effective_radius = r.free_rolling.effective_radius;
+    lateral.settle_time = options.settle_time;
+    lateral.program = options.lateral;
+    lateral.integrator = options.integrator;
+    r.lateral = lateral_slip_test(rig, at, lateral, monitor_for(load, SeriesTest::lateral_slip));
+    if (detail::stopped_early(r.lateral.run, series, load, SeriesTest::lateral_slip)) return series;
+
+    LongitudinalSlipOptions longitudinal;
+    longitudinal.speed = options.speed;
+    longitudinal.effective_radius = r.free_rolling.effective_radius;
+    longitudinal.settle_time = options.settle_time;
+    longitudinal.program = options.longitudinal;
+    longitudinal.integrator = options.integrator;
+    r.longitudinal = longitudinal_slip_test(rig, at, longitudinal, monitor_for(load, SeriesTest::longitudinal_slip));
+    if (detail::stopped_early(r.longitudinal.run, series, load, SeriesTest::longitudinal_slip)) return series;
+
+    r.max_yaw_moment_estimate = r.statics.rot_z_sticking_factor * rig.description().contact.f0 * load;
+    if (options.standing_turn) {
+      r.turn = standing_turn(rig, at, options.turn, monitor_for(load, SeriesTest::standing_turn));
+      r.turn.time.clear();
+      r.turn.yaw.clear();
+      r.turn.yaw_moment.clear();
+      if (detail::stopped_early(r.turn.run, series, load, SeriesTest::standing_turn)) return series;
+      r.turned = true;
+    }
+    series.loads.push_back(std::move(r));
+    previous = at;
+  }
+  series.completed = true;
+  return series;
+}
+
+} // namespace fetire::rig
