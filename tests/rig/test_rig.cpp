@@ -370,8 +370,24 @@ TEST_CASE("rig drive forward (33.3.13.5): driven by a torque, the wheel reaches 
   options.traction_torque = 50.0;
   options.longitudinal_damping = 500.0;
   options.duration = 0.4;
-  const rig::DriveForwardResult drive = rig::drive_forward(tire, loaded, options);
+  // The per-step hook sees the wheel's coordinates: the hub's travel is the integral of its speed.
+  rig::TestMonitor monitor;
+  std::size_t steps_seen = 0;
+  double travel = 0.0, bristles_touching = 0.0;
+  const int rim = tire.model().rim_first();
+  monitor.on_step = [&](double, const VectorX& wheel_q, const contact::ContactData& contact) {
+    ++steps_seen;
+    travel = wheel_q[rim + 0];
+    bristles_touching = static_cast<double>(contact.totals.bristles_in_contact);
+  };
+  const rig::DriveForwardResult drive = rig::drive_forward(tire, loaded, options, monitor);
   REQUIRE(drive.run.completed);
+  CHECK(steps_seen == drive.time.size());
+  CHECK(bristles_touching > 0.0);
+  double integral = 0.0;
+  for (std::size_t k = 1; k < drive.time.size(); ++k)
+    integral += 0.5 * (drive.time[k] - drive.time[k - 1]) * (drive.speed[k] + drive.speed[k - 1]);
+  CHECK(travel == Approx(integral).epsilon(0.01));
   // Means over the last 0.1 s.
   double speed = 0.0, spin = 0.0, force = 0.0;
   int count = 0;

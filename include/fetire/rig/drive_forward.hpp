@@ -61,7 +61,7 @@ DriveForwardResult drive_forward(RigTire<E>& rig, const LoadedState& at, const D
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0,
                                                                         VectorX::Zero(q0.size()));
-  detail::attach(simulation, monitor);
+  detail::attach(simulation, monitor, system, contact_data);
 
   const int rim = rig.model().rim_first();
   DriveForwardResult result;

@@ -85,7 +85,7 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
   VectorX q_dot0 = VectorX::Zero(q0.size());
   q_dot0[spin] = options.speed / at.centre_height;
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0, q_dot0);
-  detail::attach(simulation, monitor);
+  detail::attach(simulation, monitor, system, contact_data);
 
   FreeRollingResult result;
   result.load = at.load;

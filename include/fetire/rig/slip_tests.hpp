@@ -135,7 +135,7 @@ SlipRun run_slip_program(RigTire<E>& rig, const LoadedState& at, double speed, t
   // The nodes start with the rim's spin (their coordinates are relative to the rim): zero rates.
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, integrator, 0.0, q0,
                                                                         VectorX::Zero(q0.size()));
-  attach(simulation, monitor);
+  attach(simulation, monitor, system, contact_data);
 
   const std::size_t count = program.levels().size();
   std::vector<SlipLevelMeans> sums(count);

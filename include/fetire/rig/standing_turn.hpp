@@ -66,7 +66,7 @@ StandingTurnResult standing_turn(RigTire<E>& rig, const LoadedState& at, const S
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));  // anchors at the resting contact points
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0,
                                                                         VectorX::Zero(q0.size()));
-  detail::attach(simulation, monitor);
+  detail::attach(simulation, monitor, system, contact_data);
 
   StandingTurnResult result;
   result.load = at.load;
