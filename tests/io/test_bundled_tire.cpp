@@ -67,3 +67,20 @@ TEST_CASE("the ParaView file of the mesh reads back with its counts and fields",
   const double crown = static_cast<double>(tire.zone_index("crown"));
   CHECK(vtu.arrays.at("zone")[mesh.element_index(3, mesh.segment_count / 2)] == Approx(crown));
 }
+
+TEST_CASE("node displacements: a free node's first three coordinates, zero at the beads", "[io][fast]") {
+  const auto mesh = tire_mesh(io::read_tire_file(bundled_tire));
+  VectorX q = VectorX::LinSpaced(static_cast<Eigen::Index>(mesh.coordinate_count), 1.0,
+                                 static_cast<double>(mesh.coordinate_count));
+  const std::vector<Vector3> u = io::node_displacements(mesh, q);
+  REQUIRE(u.size() == mesh.node_count());
+  for (std::size_t node = 0; node < mesh.node_count(); ++node) {
+    if (mesh.is_fixed(node)) {
+      CHECK(u[node].isZero());
+    } else {
+      const auto first = static_cast<Eigen::Index>(mesh.node_first_coordinate[node]);
+      CHECK(u[node] == Vector3(q[first], q[first + 1], q[first + 2]));
+    }
+  }
+  CHECK_THROWS_AS(io::node_displacements(mesh, VectorX::Zero(5)), ArgumentError);
+}

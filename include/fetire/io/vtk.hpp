@@ -95,6 +95,21 @@ inline void write_vtu(const std::string& file, const mesh::TireMesh& mesh,
   if (!out) throw FileError(file, "(file)", "'" + file + "'", "a file that can be written completely");
 }
 
+/// The nodes' displacements Delta r in the rim frame (33.2.2) from all wheel coordinates
+/// `wheel_q` (the mesh's coordinate numbering; bead nodes, fixed to the rim, get zero): with
+/// write_vtu, the deformed tire as seen from the rim.
+/// \throws ArgumentError if `wheel_q` does not have the mesh's coordinate count
+inline std::vector<Vector3> node_displacements(const mesh::TireMesh& mesh, const VectorX& wheel_q) {
+  require_argument(static_cast<std::size_t>(wheel_q.size()) == mesh.coordinate_count, "wheel coordinate count",
+                   wheel_q.size(), std::to_string(mesh.coordinate_count) + " (the mesh's)");
+  std::vector<Vector3> displacements(mesh.node_count(), Vector3::Zero());
+  for (std::size_t node = 0; node < mesh.node_count(); ++node) {
+    const std::ptrdiff_t first = mesh.node_first_coordinate[node];
+    if (first != mesh::no_coordinate) displacements[node] = wheel_q.segment<3>(first);
+  }
+  return displacements;
+}
+
 /// What a .vtu file holds: its counts and every named DataArray's values (as doubles).
 struct VtuContents {
   std::size_t point_count = 0;
