@@ -437,7 +437,13 @@ TEST_CASE("rig series (33.3.14.1): per load every test in order; slip and corner
     if (seen.empty() || seen.back() != name) seen.push_back(name);
     if (load == 4000.0) stop = true;
   };
-  const rig::SeriesResult first = rig::run_series(tire, options, progress, [&] { return stop; });
+  rig::SeriesMonitor monitor;
+  monitor.progress = progress;
+  monitor.stop_requested = [&] { return stop; };
+  std::size_t saved = 0;
+  monitor.load_finished = [&](const rig::SeriesResult& so_far) { saved = so_far.loads.size(); };
+  const rig::SeriesResult first = rig::run_series(tire, options, monitor);
+  CHECK(saved == 1);
   CHECK_FALSE(first.completed);
   REQUIRE(first.loads.size() == 1);
   INFO("stopped: " << first.message);
@@ -451,7 +457,7 @@ TEST_CASE("rig series (33.3.14.1): per load every test in order; slip and corner
   CHECK(seen[4] == "2000 Fx (s_x)");
 
   stop = false;
-  const rig::SeriesResult series = rig::run_series(tire, options, {}, {}, first.loads, first.unloaded_radius);
+  const rig::SeriesResult series = rig::run_series(tire, options, {}, first.loads, first.unloaded_radius);
   REQUIRE(series.completed);
   REQUIRE(series.loads.size() == 2);
   CHECK(series.loads[0].lateral.lateral_force == first.loads[0].lateral.lateral_force);  // kept, not rerun
@@ -493,4 +499,41 @@ TEST_CASE("rig series (33.3.14.1): per load every test in order; slip and corner
   CHECK(slip_stiffness[0] > 0.0);
   CHECK(cornering[1] > cornering[0]);
   CHECK(slip_stiffness[1] > slip_stiffness[0]);
+}
+
+TEST_CASE("rig load equilibrium by integration (33.3.13.2.1, the fallback of the static solve) comes to the "
+          "solved equilibrium",
+          "[rig][slow]") {
+  rig::RigTire<> tire = on_rig(bundled_tire(), 8, 36);
+  const rig::LoadedState solved = rig::loaded_equilibrium(tire, 3000.0);
+  CHECK_FALSE(solved.by_integration);
+  rig::StaticTestOptions options;
+  options.method = rig::EquilibriumMethod::integration;
+  const rig::LoadedState integrated = rig::loaded_equilibrium(tire, 3000.0, options);
+  REQUIRE(integrated.by_integration);
+  WARN("load equilibrium at 3 kN on 8 x 36: solved centre height " << solved.centre_height << " m, by integration "
+       << integrated.integration_centre_height << " m at rest after " << integrated.integration_time
+       << " s simulated, " << integrated.centre_height << " m after the final solve of "
+       << integrated.iterations << " solver iterations");
+  // At rest (kinetic energy below 1e-4 J) the wheel is within 0.1 mm of the equilibrium.
+  CHECK(integrated.integration_centre_height == Approx(solved.centre_height).margin(1e-4));
+  CHECK(integrated.centre_height == Approx(solved.centre_height).margin(1e-6));
+  CHECK(std::abs(integrated.totals.normal_force - 3000.0) < 0.005 * 3000.0);
+  // From rest by integration, the final solve has little left to do.
+  CHECK(integrated.iterations <= solved.iterations);
+}
+
+TEST_CASE("rig gravity switch (the manual's eg): with gravity on the road carries the load and the wheel's weight",
+          "[rig][slow]") {
+  rig::RigTireOptions options;
+  options.segments = 8;
+  options.sections = 36;
+  options.gravity = true;
+  rig::RigTire<> tire(bundled_tire(), options);
+  const double load = 3000.0;
+  const double weight = (tire.model().shell_mass + tire.description().rim.mass) * 9.81;
+  const rig::LoadedState loaded = rig::loaded_equilibrium(tire, load);
+  INFO("sum N " << loaded.totals.normal_force << " N, load + weight " << load + weight << " N");
+  CHECK(loaded.totals.normal_force == Approx(load + weight).epsilon(0.005));
+  CHECK(loaded.totals.normal_force - load > 0.9 * weight);
 }

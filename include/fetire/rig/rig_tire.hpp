@@ -3,8 +3,9 @@
 /// A tire mounted on the virtual test rig (33.3.1) over a flat road: the wheel model, its
 /// element data and inflated equilibrium, the bristle contact model, and the same contact
 /// with friction off (the manual computes load equilibria without friction, 33.3.13.4.1).
-/// Gravity is off, as the manual recommends for tests under a given load (33.3.14.1, note):
-/// the road's total normal force then equals the hub load. The rim centre's rest pose is
+/// Gravity is off by default, as the manual recommends for tests under a given load
+/// (33.3.14.1, note): the road's total normal force then equals the hub load. The switch
+/// (the manual's eg) turns it on: the road then carries the load and the wheel's weight. The rim centre's rest pose is
 /// the origin with zero angles; the road lies 1 mm into the unloaded tread, so that a load
 /// equilibrium starts from a touching tire.
 
@@ -29,6 +30,7 @@ struct RigTireOptions {
   std::size_t segments = 0;  ///< n_s, elements across the profile; 0 keeps the tire file's
   std::size_t sections = 0;  ///< n_alpha, elements around; 0 keeps the tire file's
   unsigned threads = 0;      ///< element evaluation threads; 0: hardware concurrency
+  bool gravity = false;      ///< the manual's eg: gravity (9.81 m/s^2 along -Z) on the wheel
 };
 
 /// The rim's coordinates (x, y, z, pi_x, pi_y, pi_z): m and rad (33.2.2).
@@ -45,7 +47,7 @@ public:
   /// \throws ArgumentError for bad options; the tire model's and the inflation's errors
   explicit RigTire(TireDescription description, const RigTireOptions& options = {})
       : description_(with_mesh(std::move(description), options)),
-        model_(tire::make_tire_model<E>(description_, without_gravity())), data_(model_, options.threads),
+        model_(tire::make_tire_model<E>(description_, with_gravity(options.gravity))), data_(model_, options.threads),
         inflated_(tire::inflated_equilibrium(model_, data_)),
         contact_(contact::make_contact_model(model_.mesh, description_, contact::brush_stribeck_from(description_.contact))),
         frictionless_(without_friction(contact_)),
@@ -82,9 +84,9 @@ private:
     if (options.sections > 0) description.mesh.sections = options.sections;
     return description;
   }
-  static tire::TireOptions without_gravity() {
-    tire::TireOptions options;
-    options.gravity.setZero();
+  static tire::TireOptions with_gravity(bool on) {
+    tire::TireOptions options;  // its default gravity: 9.81 m/s^2 along -Z
+    if (!on) options.gravity.setZero();
     return options;
   }
   static contact::ContactModel<Law> without_friction(const contact::ContactModel<Law>& with) {

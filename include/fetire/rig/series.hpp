@@ -5,9 +5,9 @@
 /// static tests (deflection, patch length, Kx, Ky, Kz, Kaz, k_mz), free rolling (r_e0),
 /// Fy and Mz against alpha, Fx against s_x; after them the standing wheel's turn (M_z,max,
 /// which the manual compares with k_mz f0 N). Progress goes to an observer (load, test,
-/// fraction); a stop request ends the series at the next step, and the loads finished before
-/// it are kept whole: a later call with them as `finished` goes on from the next load
-/// (resume).
+/// fraction), and so does every finished load and every accepted step; a stop request ends
+/// the series at the next step, and the loads finished before it are kept whole: a later call
+/// with them as `finished` goes on from the next load (resume).
 
 #include <cmath>
 #include <cstddef>
@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "fetire/contact/road_contact.hpp"
 #include "fetire/core/error.hpp"
+#include "fetire/core/fwd.hpp"
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/rig/free_rolling.hpp"
 #include "fetire/rig/monitor.hpp"
@@ -93,6 +95,21 @@ inline const char* series_test_name(SeriesTest test) {
 /// fraction of that test done.
 using SeriesProgress = std::function<void(double load, SeriesTest test, double fraction)>;
 
+struct SeriesResult;
+
+/// What a caller sees of a running series and how it stops it (all optional).
+struct SeriesMonitor {
+  SeriesProgress progress;
+  std::function<bool()> stop_requested;  ///< polled after every accepted step: true stops the series
+  /// After each finished load, with the result so far (e.g. to save it: an interrupted series
+  /// resumes from what was saved).
+  std::function<void(const SeriesResult&)> load_finished;
+  /// After every accepted step of the dynamic tests: the load, the test, and as TestMonitor::on_step.
+  std::function<void(double load, SeriesTest test, double t, const VectorX& wheel_coordinates,
+                     const contact::ContactData& contact)>
+      on_step;
+};
+
 struct SeriesResult {
   double unloaded_radius = 0.0;       ///< R0, m
   std::vector<LoadResult> loads;      ///< the finished loads, ascending
@@ -114,13 +131,13 @@ inline bool stopped_early(const integrate::RunResult& run, SeriesResult& series,
 
 /// Runs the series on `rig` (see the file comment). `finished` holds loads done by an earlier,
 /// interrupted call with the same settings (and its R0 as `finished_unloaded_radius`): they
-/// are kept and skipped. A stop request or a failed test ends the series after the loads
-/// finished before it (result.message says which test, when and why).
+/// are kept and skipped. A stop request, a failed integration or a failed static solve ends
+/// the series after the loads finished before it (result.message says which test, at what
+/// load, when and why).
 /// \throws ArgumentError for bad options, or `finished` loads that are not the first of `options.loads`
 template <element::ElementFormulation E>
-SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const SeriesProgress& progress = {},
-                        const std::function<bool()>& stop_requested = {}, std::vector<LoadResult> finished = {},
-                        double finished_unloaded_radius = 0.0) {
+SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const SeriesMonitor& monitor = {},
+                        std::vector<LoadResult> finished = {}, double finished_unloaded_radius = 0.0) {
   options.validate(rig.tire_weight());
   require_argument(finished.size() <= options.loads.size(), "finished loads", finished.size(),
                    "at most the series' " + std::to_string(options.loads.size()));
@@ -128,18 +145,29 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
     require_argument(std::abs(finished[i].load - options.loads[i]) <= 1e-9 * options.loads[i],
                      "finished load " + std::to_string(i) + " [N]", finished[i].load,
                      "the series' load " + std::to_string(options.loads[i]) + " N (resume with the same loads)");
+  const SeriesProgress& progress = monitor.progress;
   const auto monitor_for = [&](double load, SeriesTest test) {
-    TestMonitor monitor;
-    if (progress) monitor.progress = [progress, load, test](double fraction) { progress(load, test, fraction); };
-    monitor.stop_requested = stop_requested;
-    return monitor;
+    TestMonitor test_monitor;
+    if (progress) test_monitor.progress = [&progress, load, test](double fraction) { progress(load, test, fraction); };
+    test_monitor.stop_requested = monitor.stop_requested;
+    if (monitor.on_step)
+      test_monitor.on_step = [&monitor, load, test](double t, const VectorX& q, const contact::ContactData& contact) {
+        monitor.on_step(load, test, t, q, contact);
+      };
+    return test_monitor;
   };
-  const auto stop_now = [&] { return stop_requested && stop_requested(); };
+  const auto stop_now = [&] { return monitor.stop_requested && monitor.stop_requested(); };
 
   SeriesResult series;
   series.loads = std::move(finished);
   if (progress) progress(0.0, SeriesTest::minimum_load, 0.0);
-  const LoadedState minimum = minimum_load_equilibrium(rig, options.statics);
+  LoadedState minimum;
+  try {
+    minimum = minimum_load_equilibrium(rig, options.statics);
+  } catch (const NumericalError& e) {
+    series.message = std::string(series_test_name(SeriesTest::minimum_load)) + " failed: " + e.what();
+    return series;
+  }
   series.unloaded_radius = series.loads.empty() ? minimum.centre_height : finished_unloaded_radius;
   LoadedState previous = minimum;
   for (std::size_t i = series.loads.size(); i < options.loads.size(); ++i) {
@@ -151,8 +179,15 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
     LoadResult r;
     r.load = load;
     if (progress) progress(load, SeriesTest::statics, 0.0);
-    const LoadedState at = loaded_equilibrium(rig, load, options.statics, &previous.q);
-    r.statics = static_tests(rig, at, series.unloaded_radius, options.statics);
+    LoadedState at;
+    try {
+      at = loaded_equilibrium(rig, load, options.statics, &previous.q);
+      r.statics = static_tests(rig, at, series.unloaded_radius, options.statics);
+    } catch (const NumericalError& e) {
+      series.message = std::string(series_test_name(SeriesTest::statics)) + " at " + std::to_string(load) +
+                       " N failed: " + e.what();
+      return series;
+    }
     if (progress) progress(load, SeriesTest::statics, 1.0);
 
     FreeRollingOptions free;
@@ -194,6 +229,7 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
     }
     series.loads.push_back(std::move(r));
     previous = at;
+    if (monitor.load_finished) monitor.load_finished(series);
   }
   series.completed = true;
   return series;

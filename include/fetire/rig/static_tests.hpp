@@ -2,8 +2,11 @@
 /// \file
 /// The rig's static tests (33.3.13.4, tests 1-5 of the series 33.3.14.1) as static
 /// equilibria of the tire on the flat road, hub held except its height:
-///  - equilibrium at a given load, friction off (33.3.13.4.1); the minimum-load equilibrium
-///    (load = the tire's weight) gives the unloaded radius R0 (33.3.14.1);
+///  - equilibrium at a given load, friction off (33.3.13.4.1), by a static solve (KINSOL or
+///    Ipopt); when the solve fails, by integration as the manual's fallback (33.3.13.2.1): the
+///    wheel released under the load with a damper on the hub's height until it is at rest,
+///    then the static solve again from there. The minimum-load equilibrium (load = the tire's
+///    weight) gives the unloaded radius R0 (33.3.14.1);
 ///  - deflection R0 - (centre height above the road) and contact patch length;
 ///  - vertical stiffness Kz = dF/d(deflection) from equilibria at load (1 +- load_step);
 ///  - longitudinal and lateral stiffnesses Kx, Ky and the yaw stiffness Kaz: from the loaded
@@ -26,7 +29,10 @@
 
 #include "fetire/contact/road_contact.hpp"
 #include "fetire/core/error.hpp"
+#include "fetire/integrate/generalized_alpha.hpp"
+#include "fetire/integrate/simulation.hpp"
 #include "fetire/rig/rig_tire.hpp"
+#include "fetire/solve/nonlinear_system.hpp"
 #include "fetire/tire/static_equilibrium.hpp"
 #include "fetire/tire/tire_system.hpp"
 
@@ -40,10 +46,26 @@ struct LoadedState {
   contact::ContactTotals totals;             ///< the contact outputs at equilibrium
   std::vector<contact::BristleResult> bristles;  ///< per bristle (contact points, forces)
   int iterations = 0;           ///< nonlinear solver iterations
+  bool by_integration = false;  ///< the state was first brought to rest by integration
+  double integration_time = 0.0;   ///< s simulated to rest (by_integration)
+  double integration_centre_height = 0.0;  ///< centre height at rest by integration, before the final solve, m
+  std::string solve_failure;    ///< why the first static solve failed (solve_or_integration), else empty
+};
+
+/// How a load equilibrium is found.
+enum class EquilibriumMethod {
+  solve,                 ///< the static solve only
+  integration,           ///< integration to rest, then the static solve from there
+  solve_or_integration,  ///< the static solve; integration when it fails (the default)
 };
 
 /// Settings of the static tests.
 struct StaticTestOptions {
+  EquilibriumMethod method = EquilibriumMethod::solve_or_integration;
+  /// Integration to rest: a damper on the hub's height (N s/m; about critical for the wheel
+  /// of 25 kg on 2e5 N/m), generalized-alpha at rho_inf 0.5 with h 5e-4 s, at rest when the
+  /// kinetic energy stays below 1e-4 J for 0.02 s, at most 2 s.
+  double integration_hub_damping = 4000.0;
   double shift = 1e-3;             ///< hub shift of Kx and Ky, m (the manual: of the order of 0.01 m over a test)
   double yaw = 0.5 * std::numbers::pi / 180.0;  ///< hub turn of Kaz, rad (the manual: about 0.5 deg)
   double load_step = 0.05;         ///< relative load change of Kz
@@ -98,6 +120,45 @@ inline double sticking_factor(const std::vector<contact::BristleResult>& bristle
   return moment_arm / total;
 }
 
+/// The wheel released at rest from `start` under `load`, friction off, a damper on the hub's
+/// height, integrated until it is at rest (33.3.13.2.1): its wheel coordinates then.
+/// \throws solve::NonlinearSolveError when it does not come to rest
+template <element::ElementFormulation E>
+VectorX rest_by_integration(RigTire<E>& rig, double load, const VectorX& start, const StaticTestOptions& options,
+                            LoadedState& state) {
+  require_argument(options.integration_hub_damping > 0.0, "StaticTestOptions.integration_hub_damping [N s/m]",
+                   options.integration_hub_damping, "> 0");
+  contact::ContactData contact_data(rig.contact_model(false).layout);
+  tire::RimSupport support = tire::RimSupport::vertical_load(rest_pose(), -load);
+  support.damping[2] = options.integration_hub_damping;
+  typename RigTire<E>::System system(rig.model(), rig.data(), support, rig.contact_model(false), contact_data,
+                                     rig.ground());
+  integrate::GeneralizedAlphaOptions alpha;
+  alpha.rho_infinity = 0.5;
+  alpha.step = 5e-4;
+  alpha.keep_decomposition_steps = 10;
+  integrate::EquilibriumByIntegrationOptions rest;
+  rest.kinetic_energy_threshold = 1e-4;
+  rest.settle_time = 0.02;
+  rest.maximum_time = 2.0;
+  const VectorX q0 = system.system_coordinates(start);
+  system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
+  const integrate::EquilibriumByIntegrationResult result =
+      integrate::equilibrium_by_integration<integrate::GeneralizedAlpha>(system, alpha, 0.0, q0, rest);
+  if (!result.converged) {
+    solve::NonlinearSolveResult failure;
+    failure.message = "load equilibrium by integration at " + std::to_string(load) + " N: not at rest after " +
+                      std::to_string(result.time) + " s (kinetic energy " + std::to_string(result.kinetic_energy) +
+                      " J; " + result.run.message + ")";
+    throw solve::NonlinearSolveError(failure);
+  }
+  state.by_integration = true;
+  state.integration_time = result.time;
+  const VectorX wheel = system.wheel_coordinates(result.q);
+  state.integration_centre_height = wheel[rig.model().rim_first() + 2] - rig.road_height();
+  return wheel;
+}
+
 } // namespace detail
 
 /// Equilibrium at `load` (N, > 0, downwards on the hub), friction off (33.3.13.4.1), hub free
@@ -113,7 +174,21 @@ LoadedState loaded_equilibrium(RigTire<E>& rig, double load, const StaticTestOpt
                                      rig.contact_model(false), contact_data, rig.ground());
   LoadedState state;
   state.load = load;
-  state.q = detail::settle<E>(system, start ? *start : rig.inflated().q, options.solver, &state.iterations);
+  const VectorX& from = start ? *start : rig.inflated().q;
+  if (options.method == EquilibriumMethod::integration) {
+    state.q = detail::settle<E>(system, detail::rest_by_integration(rig, load, from, options, state), options.solver,
+                                &state.iterations);
+  } else {
+    try {
+      state.q = detail::settle<E>(system, from, options.solver, &state.iterations);
+    } catch (const solve::NonlinearSolveError& e) {
+      if (options.method == EquilibriumMethod::solve) throw;
+      state.solve_failure = e.what();
+      rig.reset_element_frames();
+      state.q = detail::settle<E>(system, detail::rest_by_integration(rig, load, from, options, state), options.solver,
+                                  &state.iterations);
+    }
+  }
   state.centre_height = state.q[rig.model().rim_first() + 2] - rig.road_height();
   state.totals = contact_data.totals;
   state.bristles = contact_data.results;
