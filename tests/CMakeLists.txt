@@ -48,4 +48,24 @@ if(TARGET fetire_cli AND Python3_Interpreter_FOUND)
            COMMAND ${check_bounce} bad-options $<TARGET_FILE:fetire_cli> ${PROJECT_SOURCE_DIR}/data/tires/195_70R15.json)
   set_tests_properties("tools: fetire bounce writes the result JSON, the history CSV and the plot"
                        PROPERTIES TIMEOUT 120)
+
+  # fetire rig run as a user would, on the quick series of tests/tools/check_rig.py (a coarse
+  # mesh, loads 2 and 3 kN, two levels per curve; about 25 s on 2 cores): rig.json, the CSVs,
+  # the plots and a ParaView series checked; a SIGINT after the first load and --resume giving
+  # the numbers of an uninterrupted run; bad options refused with exit status 1.
+  set(check_rig ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_rig.py)
+  set(rig_tire ${PROJECT_SOURCE_DIR}/data/tires/195_70R15.json)
+  add_test(NAME "tools: fetire rig writes rig.json, the CSV tables, the plots and a ParaView series"
+           COMMAND ${check_rig} run $<TARGET_FILE:fetire_cli> ${rig_tire} ${CMAKE_CURRENT_BINARY_DIR}/output/rig_cli)
+  add_test(NAME "tools: fetire rig stops on SIGINT after a load and --resume gives the uninterrupted result"
+           COMMAND ${check_rig} resume $<TARGET_FILE:fetire_cli> ${rig_tire}
+                   ${CMAKE_CURRENT_BINARY_DIR}/output/rig_cli_resume)
+  add_test(NAME "tools: fetire rig refuses bad loads, slips, ParaView requests, a missing tire and a bad resume"
+           COMMAND ${check_rig} bad-options $<TARGET_FILE:fetire_cli> ${rig_tire})
+  set_tests_properties("tools: fetire rig writes rig.json, the CSV tables, the plots and a ParaView series"
+                       PROPERTIES TIMEOUT 180)
+  set_tests_properties("tools: fetire rig stops on SIGINT after a load and --resume gives the uninterrupted result"
+                       PROPERTIES TIMEOUT 300)
+  set_tests_properties("tools: fetire rig refuses bad loads, slips, ParaView requests, a missing tire and a bad resume"
+                       PROPERTIES TIMEOUT 180)
 endif()

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace fetire::cli {
 
@@ -30,5 +31,52 @@ struct BounceCommand {
 /// \return 0, or 2 when the integration stopped before the duration (files still written)
 /// \throws fetire::Error for bad options or files (main turns it into exit status 1)
 int run_bounce(const BounceCommand& command);
+
+/// `fetire rig`: the automatic test series of the rig (fetire/rig/series.hpp, 33.3.14). The
+/// defaults are rig::SeriesOptions' (fetire_rig.cpp checks that they agree); the units are
+/// the command line's (kN, %, deg, mm), converted to SI by run_rig.
+struct RigCommand {
+  std::string tire_file;
+  std::vector<double> loads_kN{2.0, 3.0, 4.0};  ///< ascending, kN
+  double speed = 4.0;                 ///< V of the rolling tests, m/s
+  double sx_max = 10.0;               ///< largest s_x, %
+  double sx_step = 2.0;               ///< s_x step, %
+  double alpha_max = 8.0;             ///< largest slip angle, deg
+  double alpha_step = 1.0;            ///< slip angle step, deg
+  double transition_time = 0.1;       ///< T_t of both slip programs, s
+  double hold_time_x = 0.3;           ///< T_cx, s
+  double hold_time_y = 0.3;           ///< T_cy, s
+  double averaging_time = 0.1;        ///< T_a of both slip programs and of free rolling, s
+  double free_rolling_time = 0.25;    ///< s
+  double settle_time = 0.1;           ///< rolling at zero slip before each slip program, s
+  bool standing_turn = true;
+  double turn_angle = 6.0;            ///< deg
+  double turn_time = 0.3;             ///< duration of the turn, s
+  double turn_hold_time = 0.05;       ///< held at the angle afterwards, s
+  double shift = 1.0;                 ///< hub shift of Kx, Ky, mm
+  double yaw = 0.5;                   ///< hub turn of Kaz, deg
+  double load_step = 0.05;            ///< relative load change of Kz
+  double step = 5e-4;                 ///< generalized-alpha step, s
+  double rho_infinity = 0.8;          ///< generalized-alpha spectral radius at infinite step
+  int keep_steps = 10;                ///< a factorisation is kept up to this many steps
+  std::size_t segments = 0;           ///< n_s; 0 keeps the tire file's
+  std::size_t sections = 0;           ///< n_alpha; 0 keeps the tire file's
+  unsigned threads = 0;               ///< 0: all cores
+  std::string out_dir;                ///< empty: rig-<tire name>
+  bool plots = true;                  ///< run tools/plot-rig.py for the PNGs
+  bool resume = false;                ///< go on from OUT/rig.json
+  /// ParaView time series of one test: "LOAD_kN:TEST", TEST one of free-rolling, lateral,
+  /// longitudinal, turn (e.g. "3:lateral"); empty: none.
+  std::string paraview;
+  int paraview_every = 10;            ///< every this many accepted steps
+};
+
+/// Runs the series, rewriting OUT/rig.json after every finished load, then writes the CSVs
+/// and (if `plots`) the PNGs and prints the tables to stdout, the progress to stderr.
+/// SIGINT and SIGTERM stop it at the next step (the finished loads stay in rig.json).
+/// \return 0; 2 when the series stopped early (interrupted or a test failed; rig.json holds
+/// the finished loads and --resume goes on)
+/// \throws fetire::Error for bad options or files (main turns it into exit status 1)
+int run_rig(const RigCommand& command);
 
 } // namespace fetire::cli

@@ -14,8 +14,17 @@
 //                                          heights and their ratios to FILE.json, the history
 //                                          to FILE.csv and a plot to FILE.png
 //                                          (tools/fetire_bounce.cpp, docs/file-formats.md)
+//   fetire rig <tire.json> [--loads KN,KN,... --speed M/S --sx-max % --alpha-max DEG ... (every
+//              series setting, see --help)] [--out DIR] [--no-plots] [--resume]
+//                                          the rig's automatic test series (33.3.14): R0, per load
+//                                          deflection, patch length, r_e0, k_mz, Kx, Ky, Kz, Kaz,
+//                                          Fx (s_x), Fy and Mz (alpha), wear indices, the standing
+//                                          turn's Mz,max; DIR/rig.json (rewritten after every load;
+//                                          Ctrl-C keeps the finished loads, --resume goes on), CSV
+//                                          tables and PNG plots (tools/fetire_rig.cpp,
+//                                          docs/file-formats.md, "Rig result")
 //
-// Later subcommands (rig, modes, fit, ...) join this one program.
+// Later subcommands (modes, fit, ...) join this one program.
 
 #include <CLI/CLI.hpp>
 
@@ -196,11 +205,75 @@ int main(int argc, char** argv) {
   bounce->add_flag_callback("--no-plots", [&] { bounce_command.plots = false; },
                             "do not run tools/plot-bounce.py for the PNG");
 
+  fetire::cli::RigCommand rig_command;
+  auto* rig = app.add_subcommand("rig", "The rig's automatic test series (33.3.14): static tests, free rolling, "
+                                        "Fx (s_x), Fy and Mz (alpha), standing turn per load (rig.json, CSV tables, "
+                                        "PNG plots in --out DIR)");
+  rig->add_option("tire", rig_command.tire_file, "tire file (JSON)")->required();
+  rig->add_option("--loads", rig_command.loads_kN, "the list of loads, kN, ascending, comma separated (2,3,4,5)")
+      ->delimiter(',')
+      ->capture_default_str();
+  rig->add_option("--speed", rig_command.speed, "road speed V of the rolling tests, m/s")->capture_default_str();
+  rig->add_option("--sx-max", rig_command.sx_max, "largest longitudinal slip s_x of Fx (s_x), %")->capture_default_str();
+  rig->add_option("--sx-step", rig_command.sx_step, "s_x step, %")->capture_default_str();
+  rig->add_option("--alpha-max", rig_command.alpha_max, "largest slip angle of Fy, Mz (alpha), deg")
+      ->capture_default_str();
+  rig->add_option("--alpha-step", rig_command.alpha_step, "slip angle step, deg")->capture_default_str();
+  rig->add_option("--transition-time", rig_command.transition_time, "T_t: time from one slip level to the next, s "
+                                                                    "(both programs)")
+      ->capture_default_str();
+  rig->add_option("--hold-time-x", rig_command.hold_time_x, "T_cx: time each s_x level is held, s")
+      ->capture_default_str();
+  rig->add_option("--hold-time-y", rig_command.hold_time_y, "T_cy: time each slip angle is held, s")
+      ->capture_default_str();
+  rig->add_option("--averaging-time", rig_command.averaging_time, "T_a: the means are taken over the last T_a of "
+                                                                  "each hold and of free rolling, s")
+      ->capture_default_str();
+  rig->add_option("--free-rolling-time", rig_command.free_rolling_time, "free rolling time (r_e0), s")
+      ->capture_default_str();
+  rig->add_option("--settle-time", rig_command.settle_time, "rolling at zero slip before each slip program, s")
+      ->capture_default_str();
+  rig->add_flag_callback("--no-standing-turn", [&] { rig_command.standing_turn = false; },
+                         "skip the standing wheel's turn (Mz,max)");
+  rig->add_option("--turn-angle", rig_command.turn_angle, "standing turn: yaw angle, deg")->capture_default_str();
+  rig->add_option("--turn-time", rig_command.turn_time, "standing turn: duration of the turn, s")->capture_default_str();
+  rig->add_option("--turn-hold-time", rig_command.turn_hold_time, "standing turn: held at the angle afterwards, s")
+      ->capture_default_str();
+  rig->add_option("--shift", rig_command.shift, "hub shift of the stiffnesses Kx and Ky, mm")->capture_default_str();
+  rig->add_option("--yaw", rig_command.yaw, "hub turn of the yaw stiffness Kaz, deg")->capture_default_str();
+  rig->add_option("--load-step", rig_command.load_step, "relative load change of Kz")->capture_default_str();
+  rig->add_option("--step", rig_command.step, "generalized-alpha time step of the rolling tests and the turn, s")
+      ->capture_default_str();
+  rig->add_option("--rho-infinity", rig_command.rho_infinity, "generalized-alpha spectral radius at infinite step")
+      ->capture_default_str();
+  rig->add_option("--keep-steps", rig_command.keep_steps, "a Newton factorisation is kept up to this many steps")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  rig->add_option("--n-s", rig_command.segments, "profile segments n_s (default: the tire file's)")
+      ->check(CLI::Range(1, 10000));
+  rig->add_option("--n-alpha", rig_command.sections, "sections round the wheel n_alpha (default: the tire file's)")
+      ->check(CLI::Range(1, 10000));
+  rig->add_option("--threads", rig_command.threads, "assembly threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  rig->add_option("--out", rig_command.out_dir, "directory of rig.json, the CSVs and the PNGs (default: "
+                                                "rig-<tire name>)");
+  rig->add_flag_callback("--no-plots", [&] { rig_command.plots = false; }, "do not run tools/plot-rig.py for the PNGs");
+  rig->add_option("--paraview", rig_command.paraview,
+                  "ParaView time series of one test, LOAD_kN:TEST with TEST free-rolling, lateral, longitudinal or "
+                  "turn (e.g. 3:lateral): the deformed tire (rim frame) and the bristles with their pressures, in "
+                  "DIR/paraview/");
+  rig->add_option("--paraview-every", rig_command.paraview_every, "ParaView: every this many accepted steps")
+      ->capture_default_str();
+  rig->add_flag("--resume", rig_command.resume, "go on from DIR/rig.json of an interrupted run with the same tire "
+                                                "and settings");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (info->parsed()) return run_info(tire_file, vtu_file);
     if (shell->parsed()) return run_shell(problem_file, out_file);
     if (bounce->parsed()) return fetire::cli::run_bounce(bounce_command);
+    if (rig->parsed()) return fetire::cli::run_rig(rig_command);
   } catch (const fetire::Error& e) {
     std::cerr << "fetire: " << e.what() << '\n';
     return 1;

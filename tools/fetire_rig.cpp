@@ -1,0 +1,557 @@
+// fetire rig: the automatic test series of the rig (33.3.14) on a tire file; see
+// commands.hpp. Alone in this translation unit because it instantiates the tire system, the
+// contact and the integrator of every rig test, which take minutes to compile.
+//
+// rig.json is rewritten after every finished load (the series' load_finished hook): an
+// interrupted or failed run keeps what it finished, and --resume passes those loads back as
+// the series' `finished` loads.
+
+#include "commands.hpp"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cassert>
+#include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fetire/io/contact_vtk.hpp"
+#include "fetire/io/rig_result_file.hpp"
+#include "fetire/io/tire_file.hpp"
+#include "fetire/io/vtk.hpp"
+#include "fetire/rig/series.hpp"
+
+#ifndef FETIRE_TOOLS_DIR
+#define FETIRE_TOOLS_DIR "" // set by tools/CMakeLists.txt; without it there is no plot script
+#endif
+
+extern char** environ;
+
+namespace fetire::cli {
+namespace {
+
+using Element = element::CraigBamptonTrapezoid;
+constexpr double degree = std::numbers::pi / 180.0;
+
+// ---- stop on SIGINT / SIGTERM ---------------------------------------------------------------
+
+std::atomic<bool> stop_signalled{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_stop_signal(int) { stop_signalled.store(true); }
+
+/// Installs the handler for SIGINT and SIGTERM while alive. SA_RESETHAND: a second Ctrl-C
+/// gets the default action and ends the program at once.
+class StopSignals {
+public:
+  StopSignals() {
+    stop_signalled.store(false);
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+// ---- settings ---------------------------------------------------------------------------------
+
+/// The series' settings of the command, in SI.
+rig::SeriesOptions series_options(const RigCommand& c) {
+  rig::SeriesOptions o;
+  o.loads.clear();
+  for (const double kN : c.loads_kN) o.loads.push_back(1e3 * kN);
+  o.speed = c.speed;
+  o.longitudinal = {c.sx_max, c.sx_step, c.transition_time, c.hold_time_x, c.averaging_time, 0.0};
+  o.lateral = {c.alpha_max, c.alpha_step, c.transition_time, c.hold_time_y, c.averaging_time, 0.0};
+  o.free_rolling_time = c.free_rolling_time;
+  o.free_rolling_window = c.averaging_time;
+  o.settle_time = c.settle_time;
+  o.standing_turn = c.standing_turn;
+  o.turn.angle = c.turn_angle * degree;
+  o.turn.duration = c.turn_time;
+  o.turn.hold_time = c.turn_hold_time;
+  o.statics.shift = 1e-3 * c.shift;
+  o.statics.yaw = c.yaw * degree;
+  o.statics.load_step = c.load_step;
+  o.integrator.step = c.step;
+  o.integrator.rho_infinity = c.rho_infinity;
+  o.integrator.keep_decomposition_steps = c.keep_steps;
+  o.turn.integrator = o.integrator;
+  return o;
+}
+
+/// RigCommand's defaults (commands.hpp, free of fetire headers) are SeriesOptions' own.
+[[maybe_unused]] bool defaults_agree() {
+  const rig::SeriesOptions a = series_options(RigCommand{}), b{};
+  const auto same_program = [](const rig::SlipProgram& x, const rig::SlipProgram& y) {
+    return x.max == y.max && x.step == y.step && x.transition_time == y.transition_time &&
+           x.hold_time == y.hold_time && x.averaging_window == y.averaging_window;
+  };
+  const auto close = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::abs(y); };
+  return a.loads == b.loads && a.speed == b.speed && same_program(a.longitudinal, b.longitudinal) &&
+         same_program(a.lateral, b.lateral) && a.free_rolling_time == b.free_rolling_time &&
+         a.free_rolling_window == b.free_rolling_window && a.settle_time == b.settle_time &&
+         a.standing_turn == b.standing_turn && close(a.turn.angle, b.turn.angle) && a.turn.duration == b.turn.duration &&
+         a.turn.hold_time == b.turn.hold_time && close(a.statics.shift, b.statics.shift) &&
+         close(a.statics.yaw, b.statics.yaw) && a.statics.load_step == b.statics.load_step &&
+         a.integrator.step == b.integrator.step && a.integrator.rho_infinity == b.integrator.rho_infinity &&
+         a.integrator.keep_decomposition_steps == b.integrator.keep_decomposition_steps &&
+         a.turn.integrator.step == b.turn.integrator.step;
+}
+
+/// Checks the settings the series checks only when it reaches them (the static tests', the
+/// turn's, the integrator's), before minutes of work.
+void check_command(const RigCommand& c) {
+  require_argument(!c.loads_kN.empty(), "--loads [kN]", 0, "at least one load");
+  for (std::size_t i = 0; i < c.loads_kN.size(); ++i)
+    require_argument(std::isfinite(c.loads_kN[i]) && c.loads_kN[i] > 0.0 && (i == 0 || c.loads_kN[i] > c.loads_kN[i - 1]),
+                     "--loads [kN], load " + std::to_string(i + 1), c.loads_kN[i], "ascending loads > 0");
+  require_argument(std::isfinite(c.speed) && c.speed > 0.0, "--speed [m/s]", c.speed, "> 0");
+  require_argument(std::isfinite(c.sx_max) && c.sx_max > 0.0 && c.sx_max < 100.0, "--sx-max [%]", c.sx_max,
+                   "in (0, 100)");
+  require_argument(c.sx_step > 0.0 && c.sx_step <= c.sx_max, "--sx-step [%]", c.sx_step, "in (0, --sx-max]");
+  require_argument(std::isfinite(c.alpha_max) && c.alpha_max > 0.0 && c.alpha_max < 90.0, "--alpha-max [deg]",
+                   c.alpha_max, "in (0, 90)");
+  require_argument(c.alpha_step > 0.0 && c.alpha_step <= c.alpha_max, "--alpha-step [deg]", c.alpha_step,
+                   "in (0, --alpha-max]");
+  require_argument(c.transition_time > 0.0, "--transition-time [s]", c.transition_time, "> 0");
+  require_argument(c.hold_time_x > 0.0, "--hold-time-x [s]", c.hold_time_x, "> 0");
+  require_argument(c.hold_time_y > 0.0, "--hold-time-y [s]", c.hold_time_y, "> 0");
+  require_argument(c.averaging_time > 0.0 && c.averaging_time <= std::min(c.hold_time_x, c.hold_time_y),
+                   "--averaging-time [s]", c.averaging_time, "in (0, min(--hold-time-x, --hold-time-y)]");
+  require_argument(c.free_rolling_time > 0.0, "--free-rolling-time [s]", c.free_rolling_time, "> 0");
+  require_argument(c.settle_time >= 0.0, "--settle-time [s]", c.settle_time, ">= 0");
+  require_argument(c.paraview_every > 0, "--paraview-every", c.paraview_every, "> 0");
+  require_argument(c.averaging_time > 0.0 && c.averaging_time < c.free_rolling_time, "--averaging-time [s]",
+                   c.averaging_time, "in (0, --free-rolling-time = " + std::to_string(c.free_rolling_time) + " s)");
+  require_argument(c.shift > 0.0, "--shift [mm]", c.shift, "> 0");
+  require_argument(c.yaw > 0.0, "--yaw [deg]", c.yaw, "> 0");
+  require_argument(c.load_step > 0.0 && c.load_step < 0.5, "--load-step", c.load_step, "in (0, 0.5)");
+  require_argument(c.turn_angle > 0.0, "--turn-angle [deg]", c.turn_angle, "> 0");
+  require_argument(c.turn_time > 0.0, "--turn-time [s]", c.turn_time, "> 0");
+  require_argument(c.turn_hold_time >= 0.0, "--turn-hold-time [s]", c.turn_hold_time, ">= 0");
+  require_argument(std::isfinite(c.step) && c.step > 0.0, "--step [s]", c.step, "> 0");
+  require_argument(c.rho_infinity >= 0.0 && c.rho_infinity <= 1.0, "--rho-infinity", c.rho_infinity, "in [0, 1]");
+  require_argument(c.keep_steps >= 0, "--keep-steps", c.keep_steps, ">= 0");
+}
+
+/// The first setting in which a resumed file differs from the command, as a sentence; empty
+/// when they agree.
+std::string first_difference(const io::RigResultInfo& file, const rig::SeriesOptions& now, std::size_t segments,
+                             std::size_t sections) {
+  const rig::SeriesOptions& was = file.settings;
+  std::ostringstream out;
+  out.precision(10);
+  const auto differ = [&](const char* flag, double a, double b, double scale, const char* unit) {
+    if (std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b))) return false;
+    out << flag << ": rig.json has " << a * scale << unit << ", this command " << b * scale << unit;
+    return true;
+  };
+  if (was.loads.size() != now.loads.size()) {
+    out << "--loads: rig.json has " << was.loads.size() << " loads, this command " << now.loads.size();
+    return out.str();
+  }
+  for (std::size_t i = 0; i < now.loads.size(); ++i)
+    if (differ("--loads", was.loads[i], now.loads[i], 1e-3, " kN")) return out.str();
+  if (differ("--n-s", static_cast<double>(file.segments), static_cast<double>(segments), 1.0, "") ||
+      differ("--n-alpha", static_cast<double>(file.sections), static_cast<double>(sections), 1.0, "") ||
+      differ("--speed", was.speed, now.speed, 1.0, " m/s") ||
+      differ("--sx-max", was.longitudinal.max, now.longitudinal.max, 1.0, " %") ||
+      differ("--sx-step", was.longitudinal.step, now.longitudinal.step, 1.0, " %") ||
+      differ("--alpha-max", was.lateral.max, now.lateral.max, 1.0, " deg") ||
+      differ("--alpha-step", was.lateral.step, now.lateral.step, 1.0, " deg") ||
+      differ("--transition-time (s_x)", was.longitudinal.transition_time, now.longitudinal.transition_time, 1.0, " s") ||
+      differ("--transition-time (alpha)", was.lateral.transition_time, now.lateral.transition_time, 1.0, " s") ||
+      differ("--hold-time-x", was.longitudinal.hold_time, now.longitudinal.hold_time, 1.0, " s") ||
+      differ("--hold-time-y", was.lateral.hold_time, now.lateral.hold_time, 1.0, " s") ||
+      differ("--averaging-time (s_x)", was.longitudinal.averaging_window, now.longitudinal.averaging_window, 1.0, " s") ||
+      differ("--averaging-time (alpha)", was.lateral.averaging_window, now.lateral.averaging_window, 1.0, " s") ||
+      differ("--averaging-time (free rolling)", was.free_rolling_window, now.free_rolling_window, 1.0, " s") ||
+      differ("--free-rolling-time", was.free_rolling_time, now.free_rolling_time, 1.0, " s") ||
+      differ("--settle-time", was.settle_time, now.settle_time, 1.0, " s") ||
+      differ("--no-standing-turn", was.standing_turn ? 0.0 : 1.0, now.standing_turn ? 0.0 : 1.0, 1.0, "") ||
+      differ("--turn-angle", was.turn.angle, now.turn.angle, 1.0 / degree, " deg") ||
+      differ("--turn-time", was.turn.duration, now.turn.duration, 1.0, " s") ||
+      differ("--turn-hold-time", was.turn.hold_time, now.turn.hold_time, 1.0, " s") ||
+      differ("--shift", was.statics.shift, now.statics.shift, 1e3, " mm") ||
+      differ("--yaw", was.statics.yaw, now.statics.yaw, 1.0 / degree, " deg") ||
+      differ("--load-step", was.statics.load_step, now.statics.load_step, 1.0, "") ||
+      differ("--step", was.integrator.step, now.integrator.step, 1.0, " s") ||
+      differ("--rho-infinity", was.integrator.rho_infinity, now.integrator.rho_infinity, 1.0, "") ||
+      differ("--keep-steps", was.integrator.keep_decomposition_steps, now.integrator.keep_decomposition_steps, 1.0, "") ||
+      differ("--step (standing turn)", was.turn.integrator.step, now.turn.integrator.step, 1.0, " s") ||
+      differ("--rho-infinity (standing turn)", was.turn.integrator.rho_infinity, now.turn.integrator.rho_infinity, 1.0,
+             "") ||
+      differ("--keep-steps (standing turn)", was.turn.integrator.keep_decomposition_steps,
+             now.turn.integrator.keep_decomposition_steps, 1.0, ""))
+    return out.str();
+  return "";
+}
+
+/// `rig-<tire name>` with every character other than letters, digits, '.', '-' and '_' as '_'
+/// (runs of them as one).
+std::string default_directory(const std::string& tire_name) {
+  std::string out = "rig-";
+  for (const char ch : tire_name) {
+    const bool kept = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '_';
+    if (kept) out += ch;
+    else if (out.back() != '_') out += '_';
+  }
+  while (out.size() > 4 && out.back() == '_') out.pop_back();
+  return out;
+}
+
+// ---- output -----------------------------------------------------------------------------------
+
+/// Writes `document` to `file` through a temporary beside it and a rename, so that a reader
+/// (or a kill while writing) never sees half a file.
+void write_json_atomically(const std::string& file, const nlohmann::ordered_json& document) {
+  const std::string temporary = file + ".tmp";
+  {
+    std::ofstream out(temporary);
+    out << document.dump(2) << '\n';
+    if (!out) throw FileError(temporary, "(file)", "'" + temporary + "'", "a writable file");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, file, error);
+  if (error) throw FileError(file, "(file)", "'" + file + "'", "a writable file (" + error.message() + ")");
+}
+
+/// Runs `python3 plot-rig.py rig.json` without a shell (file names may hold any character).
+/// A missing python3 or matplotlib is a warning: the JSON and the CSVs are the results.
+/// \return true if the plots were written
+bool plot(const std::string& json_file) {
+  const std::filesystem::path script = std::filesystem::path(FETIRE_TOOLS_DIR) / "plot-rig.py";
+  std::error_code ignored;
+  if (!std::filesystem::exists(script, ignored)) {
+    std::cerr << "fetire rig: warning: no plots: " << script << " not found (plot " << json_file
+              << " with tools/plot-rig.py)\n";
+    return false;
+  }
+  std::vector<std::string> args{"python3", script.string(), json_file};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawn_error = posix_spawnp(&pid, "python3", nullptr, nullptr, argv.data(), environ);
+  if (spawn_error != 0) {
+    std::cerr << "fetire rig: warning: no plots: cannot run python3 (" << std::strerror(spawn_error)
+              << "); install python3 and python3-matplotlib\n";
+    return false;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
+  std::cerr << "fetire rig: warning: no plots: plot-rig.py failed (see above; it needs python3-matplotlib)\n";
+  return false;
+}
+
+/// The static table and the curves' peaks.
+void print_summary(std::ostream& out, const rig::SeriesResult& series) {
+  out << "  R0 = " << std::fixed << std::setprecision(2) << 1e3 * series.unloaded_radius << " mm\n\n";
+  out << "  static tests and free rolling (33.3.14.1 tests 1-6):\n";
+  out << "    load    defl.   patch    r_e0     k_mz      Kx        Ky        Kz        Kaz      Mz,max   k_mz f0 N\n"
+         "    [kN]    [mm]    [mm]     [mm]     [mm]    [kN/m]    [kN/m]    [kN/m]   [Nm/rad]    [Nm]      [Nm]\n";
+  for (const rig::LoadResult& r : series.loads) {
+    const rig::StaticResult& s = r.statics;
+    out << std::setw(8) << std::setprecision(2) << 1e-3 * r.load << std::setw(8) << 1e3 * s.deflection
+        << std::setw(8) << std::setprecision(1) << 1e3 * s.contact_patch_length << std::setw(9) << std::setprecision(2)
+        << 1e3 * r.free_rolling.effective_radius << std::setw(9) << 1e3 * s.rot_z_sticking_factor << std::setw(10)
+        << std::setprecision(1) << 1e-3 * s.kx << std::setw(10) << 1e-3 * s.ky << std::setw(10) << 1e-3 * s.kz
+        << std::setw(11) << std::setprecision(0) << s.kaz << std::setw(10) << std::setprecision(1);
+    if (r.turned) out << r.turn.max_yaw_moment;
+    else out << "-";
+    out << std::setw(10) << r.max_yaw_moment_estimate << '\n';
+  }
+  out << "\n  curve peaks (33.3.14.1 tests 7-8; the largest |value| and where):\n"
+         "    load    Fx max  at s_x   Fy max  at alpha  Mz max  at alpha\n"
+         "    [kN]     [N]     [%]      [N]    [deg]    [Nm]    [deg]\n";
+  const auto peak = [](const std::vector<double>& values) {
+    std::size_t at = 0;
+    for (std::size_t k = 1; k < values.size(); ++k)
+      if (std::abs(values[k]) > std::abs(values[at])) at = k;
+    return at;
+  };
+  for (const rig::LoadResult& r : series.loads) {
+    out << std::setw(8) << std::setprecision(2) << 1e-3 * r.load;
+    const auto column = [&](const std::vector<double>& y, const std::vector<double>& x) {
+      if (y.empty()) {
+        out << std::setw(9) << "-" << std::setw(8) << "-";
+        return;
+      }
+      const std::size_t k = peak(y);
+      out << std::setw(9) << std::setprecision(0) << y[k] << std::setw(8) << std::setprecision(1) << x[k];
+    };
+    column(r.longitudinal.longitudinal_force, r.longitudinal.slip_percent);
+    column(r.lateral.lateral_force, r.lateral.alpha_deg);
+    column(r.lateral.aligning_moment, r.lateral.alpha_deg);
+    out << '\n';
+  }
+  out << std::defaultfloat << std::setprecision(6);
+}
+
+std::string kN(double load) {
+  std::ostringstream text;
+  text << load * 1e-3 << " kN";
+  return text.str();
+}
+
+} // namespace
+
+/// What --paraview asked for.
+struct ParaviewRequest {
+  bool requested = false;
+  double load = 0.0;  ///< N, one of the series' loads
+  rig::SeriesTest test = rig::SeriesTest::free_rolling;
+  std::string stem;   ///< file names: <stem>_tire_NNNNNN.vtu, <stem>_contact_NNNNNN.vtu and their .pvd
+};
+
+/// Parses "LOAD_kN:TEST". \throws ArgumentError naming --paraview
+ParaviewRequest parse_paraview(const std::string& text, const std::vector<double>& loads) {
+  ParaviewRequest request;
+  if (text.empty()) return request;
+  const std::size_t colon = text.find(':');
+  const std::string expected = "LOAD_kN:TEST with LOAD_kN one of the --loads and TEST free-rolling, lateral, "
+                               "longitudinal or turn (e.g. 3:lateral)";
+  if (colon == std::string::npos) throw ArgumentError("--paraview '" + text + "': expected " + expected);
+  const std::string load_text = text.substr(0, colon), test = text.substr(colon + 1);
+  double load_kN = 0.0;
+  try {
+    std::size_t used = 0;
+    load_kN = std::stod(load_text, &used);
+    if (used != load_text.size()) throw std::invalid_argument(load_text);
+  } catch (const std::exception&) {
+    throw ArgumentError("--paraview '" + text + "': the load '" + load_text + "' is not a number; expected " + expected);
+  }
+  request.load = 1e3 * load_kN;
+  bool found = false;
+  for (const double load : loads) found = found || std::abs(load - request.load) <= 1e-9 * load;
+  if (!found) throw ArgumentError("--paraview '" + text + "': " + load_text + " kN is not one of the --loads");
+  for (const double load : loads)
+    if (std::abs(load - request.load) <= 1e-9 * load) request.load = load;
+  if (test == "free-rolling") request.test = rig::SeriesTest::free_rolling;
+  else if (test == "lateral") request.test = rig::SeriesTest::lateral_slip;
+  else if (test == "longitudinal") request.test = rig::SeriesTest::longitudinal_slip;
+  else if (test == "turn") request.test = rig::SeriesTest::standing_turn;
+  else throw ArgumentError("--paraview '" + text + "': unknown test '" + test + "'; expected " + expected);
+  request.requested = true;
+  request.stem = test + "_" + load_text + "kN";
+  return request;
+}
+
+int run_rig(const RigCommand& command) {
+  assert(defaults_agree());
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  check_command(command);
+  const TireDescription tire = io::read_tire_file(command.tire_file);
+  const rig::SeriesOptions options = series_options(command);
+  options.validate(0.0);  // all but the loads against the tire's weight, before the model is built
+  const ParaviewRequest paraview = parse_paraview(command.paraview, options.loads);
+
+  const std::filesystem::path directory = command.out_dir.empty() ? default_directory(tire.name) : command.out_dir;
+  const std::string json_file = (directory / "rig.json").string();
+  const std::size_t segments = command.segments > 0 ? command.segments : tire.mesh.segments;
+  const std::size_t sections = command.sections > 0 ? command.sections : tire.mesh.sections;
+
+  io::RigResultInfo info;
+  info.tire = tire.name;
+  info.tire_file = command.tire_file;
+  info.element = Element::name;
+  info.segments = segments;
+  info.sections = sections;
+  info.settings = options;
+  rig::SeriesResult series;
+  double earlier_wall_time = 0.0;
+  if (command.resume) {
+    std::error_code ignored;
+    if (!std::filesystem::exists(json_file, ignored))
+      throw ArgumentError("--resume: " + json_file + " does not exist (--resume goes on from the rig.json of an "
+                          "earlier, interrupted run in --out)");
+    const io::RigResultFile file = io::read_rig_result(json_file);
+    if (!file.has_settings)
+      throw FileError(json_file, "settings", "(missing)", "the settings of the run to resume (a file of fetire rig)");
+    const std::string file_name = std::filesystem::path(file.info.tire_file).filename().string();
+    const std::string name_now = std::filesystem::path(command.tire_file).filename().string();
+    if (file_name != name_now || file.info.tire != tire.name)
+      throw ArgumentError("--resume: " + json_file + " is of tire file '" + file.info.tire_file + "' (" +
+                          file.info.tire + "), this command's is '" + command.tire_file + "' (" + tire.name + ")");
+    const std::string difference = first_difference(file.info, options, segments, sections);
+    if (!difference.empty())
+      throw ArgumentError("--resume: " + json_file + " was computed with other settings: " + difference +
+                          " (resume with the same options, or start afresh without --resume)");
+    series.loads = file.series.loads;
+    series.unloaded_radius = file.series.unloaded_radius;
+    earlier_wall_time = file.info.wall_time;
+    std::cerr << "fetire rig: resuming from " << json_file << ": " << series.loads.size() << " of "
+              << options.loads.size() << " loads done\n";
+  }
+  std::error_code made;
+  std::filesystem::create_directories(directory, made);
+  if (made) throw FileError(directory.string(), "(directory)", "'" + directory.string() + "'",
+                            "a directory that can be created (" + made.message() + ")");
+
+  std::cerr << "fetire rig: building " << tire.name << " (n_s = " << segments << ", n_alpha = " << sections
+            << ") and its inflated equilibrium\n";
+  rig::RigTire<Element> rig_tire(tire, rig::RigTireOptions{command.segments, command.sections, command.threads});
+  options.validate(rig_tire.tire_weight());
+  info.coordinates = static_cast<long long>(rig_tire.model().coordinate_count());
+
+  // One line on stderr, redrawn at most every 0.5 s so that a captured log stays short.
+  std::size_t current = 0;  // index of the load being run
+  double shown_fraction = 0.0;
+  rig::SeriesTest shown_test = rig::SeriesTest::minimum_load;
+  std::size_t drawn_length = 0;
+  Clock::time_point drawn = start - std::chrono::seconds(1);
+  const auto draw = [&] {
+    std::ostringstream line;
+    line << "fetire rig: load " << kN(options.loads[current]) << " (" << current + 1 << "/" << options.loads.size()
+         << "): " << rig::series_test_name(shown_test) << ' ' << std::fixed << std::setprecision(0)
+         << 100.0 * shown_fraction << " %";
+    std::string text = line.str();
+    const std::size_t length = text.size();
+    if (length < drawn_length) text.append(drawn_length - length, ' ');
+    drawn_length = length;
+    std::fprintf(stderr, "\r%s", text.c_str());
+    std::fflush(stderr);
+  };
+  const rig::SeriesProgress progress = [&](double, rig::SeriesTest test, double fraction) {
+    shown_test = test;
+    shown_fraction = fraction;
+    if (Clock::now() - drawn < std::chrono::milliseconds(500)) return;
+    drawn = Clock::now();
+    draw();
+  };
+  const auto end_line = [&] {
+    if (drawn_length > 0) std::fputc('\n', stderr);
+    drawn_length = 0;
+  };
+
+  const auto save = [&] {
+    info.wall_time = earlier_wall_time + std::chrono::duration<double>(Clock::now() - start).count();
+    write_json_atomically(json_file, io::rig_result_json(series, info));
+  };
+
+  // The ParaView series of one test (--paraview LOAD_kN:TEST).
+  const std::filesystem::path paraview_dir = directory / "paraview";
+  std::vector<io::PvdEntry> tire_frames, contact_frames;
+  long long paraview_steps = 0;
+  std::size_t paraview_frame = 0;
+  if (paraview.requested) {
+    std::error_code failed;
+    std::filesystem::create_directories(paraview_dir, failed);
+    if (failed) throw FileError(paraview_dir.string(), "(directory)", "'" + paraview_dir.string() + "'",
+                                "a directory that can be created (" + failed.message() + ")");
+  }
+
+  bool interrupted = false;
+  current = std::min(series.loads.size(), options.loads.size() - 1);
+  Clock::time_point load_start = Clock::now();
+  {
+    const StopSignals signals;
+    rig::SeriesMonitor monitor;
+    monitor.progress = [&](double load, rig::SeriesTest test, double fraction) {
+      for (std::size_t i = 0; i < options.loads.size(); ++i)
+        if (load == options.loads[i]) current = i;
+      progress(load, test, fraction);
+    };
+    monitor.stop_requested = [] { return stop_signalled.load(); };
+    monitor.load_finished = [&](const rig::SeriesResult& so_far) {
+      series.loads = so_far.loads;
+      series.unloaded_radius = so_far.unloaded_radius;
+      shown_fraction = 1.0;
+      draw();
+      end_line();
+      const rig::LoadResult& r = series.loads.back();
+      std::cerr << "fetire rig: load " << kN(r.load) << " done in " << std::fixed << std::setprecision(1)
+                << std::chrono::duration<double>(Clock::now() - load_start).count() << " s: deflection "
+                << 1e3 * r.statics.deflection << " mm, r_e0 " << std::setprecision(2)
+                << 1e3 * r.free_rolling.effective_radius << " mm\n"
+                << std::defaultfloat;
+      save();
+      load_start = Clock::now();
+    };
+    if (paraview.requested)
+      monitor.on_step = [&](double load, rig::SeriesTest test, double t, const VectorX& wheel_q,
+                            const contact::ContactData& contact) {
+        if (load != paraview.load || test != paraview.test || paraview_steps++ % command.paraview_every != 0) return;
+        char number[32];
+        std::snprintf(number, sizeof number, "_%06zu.vtu", paraview_frame);
+        const std::string tire_file = paraview.stem + "_tire" + number;
+        io::write_vtu((paraview_dir / tire_file).string(), rig_tire.model().mesh,
+                      io::node_displacements(rig_tire.model().mesh, wheel_q));
+        tire_frames.push_back({t, tire_file});
+        io::write_pvd((paraview_dir / (paraview.stem + "_tire.pvd")).string(), tire_frames);
+        io::write_contact_series(paraview_dir.string(), paraview.stem + "_contact", paraview_frame,
+                                 rig_tire.contact_model().layout, contact, contact_frames,
+                                 io::ContactVtuOptions{true});
+        ++paraview_frame;
+      };
+    rig::SeriesResult result = rig::run_series(rig_tire, options, monitor, series.loads, series.unloaded_radius);
+    series = std::move(result);
+    interrupted = !series.completed && stop_signalled.load();
+    if (!series.completed) {
+      draw();
+      end_line();
+    }
+  }
+  save();  // again: the stop's message, or a resumed file that had every load already
+  const std::vector<std::string> csv_files = io::write_rig_csv_files(series, directory.string());
+
+  std::cout << "rig series: " << tire.name << " (" << command.tire_file << ")\n"
+            << "  mesh n_s = " << segments << ", n_alpha = " << sections << ": " << info.coordinates
+            << " coordinates; " << series.loads.size() << " of " << options.loads.size() << " loads done, "
+            << std::fixed << std::setprecision(1) << info.wall_time << " s wall\n"
+            << std::defaultfloat;
+  print_summary(std::cout, series);
+  std::cout << "\n  result: " << json_file << "\n  tables:";
+  for (const std::string& f : csv_files) std::cout << ' ' << std::filesystem::path(f).filename().string();
+  std::cout << '\n';
+
+  if (command.plots && !interrupted && !series.loads.empty()) {
+    if (plot(json_file)) std::cout << "  plots: " << (directory / "*.png").string() << '\n';
+  }
+  if (!series.completed) {
+    std::ostringstream where;
+    where << "load " << kN(options.loads[current]) << " (" << current + 1 << "/" << options.loads.size() << "), "
+          << rig::series_test_name(shown_test) << " at " << std::fixed << std::setprecision(0) << 100.0 * shown_fraction
+          << " %";
+    std::cerr << "fetire rig: " << (interrupted ? "interrupted" : "stopped") << " at " << where.str() << ": "
+              << series.message << "\nfetire rig: the finished loads (" << series.loads.size() << " of "
+              << options.loads.size() << ") are in " << json_file << "; the same command with --resume goes on from load "
+              << kN(options.loads[current]) << '\n';
+    return 2;
+  }
+  return 0;
+}
+
+} // namespace fetire::cli
