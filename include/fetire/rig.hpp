@@ -4,8 +4,8 @@
 /// the rig over a flat road, the controls of the hub joint (smooth step), the static tests
 /// (load equilibrium, R0, deflection, patch length, Kx, Ky, Kz, Kaz, rotation-Z sticking
 /// factor), free rolling (r_e0), the slip tests (Fy, Mz (alpha), Fx (s_x), wear indices), the
-/// standing wheel's turn, the wheel driven forward, the automatic series and the bounce
-/// test. Theory: docs/theory/rig.md.
+/// standing wheel's turn, the wheel driven forward, the hub coupling bushing, the automatic
+/// series and the bounce test. Theory: docs/theory/rig.md.
 #include "fetire/rig/controls.hpp"
 #include "fetire/rig/monitor.hpp"
 #include "fetire/rig/rig_tire.hpp"
@@ -14,5 +14,6 @@
 #include "fetire/rig/slip_tests.hpp"
 #include "fetire/rig/standing_turn.hpp"
 #include "fetire/rig/drive_forward.hpp"
+#include "fetire/rig/hub_coupling.hpp"
 #include "fetire/rig/series.hpp"
 #include "fetire/rig/bounce_test.hpp"

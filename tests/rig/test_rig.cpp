@@ -537,3 +537,116 @@ TEST_CASE("rig gravity switch (the manual's eg): with gravity on the road carrie
   CHECK(loaded.totals.normal_force == Approx(load + weight).epsilon(0.005));
   CHECK(loaded.totals.normal_force - load > 0.9 * weight);
 }
+
+TEST_CASE("hub coupling (33.3.1.3): the bushing's generalised forces and their derivatives by dual numbers agree "
+          "with finite differences, and they balance (no net force on the pair)",
+          "[rig][fast]") {
+  rig::HubCoupling c;
+  c.translational_stiffness = Vector3(1e6, 2e6, 3e6);
+  c.translational_damping = Vector3(10.0, 20.0, 30.0);
+  c.rotational_stiffness = Vector3(4e4, 5e4, 6e4);
+  c.rotational_damping = Vector3(1.0, 2.0, 3.0);
+  Eigen::Matrix<double, 12, 1> x, x_dot;
+  x << 0.01, -0.02, 0.3, 0.05, 2.0, 0.1, 0.012, -0.018, 0.297, 0.052, 1.98, 0.093;
+  x_dot << 1.0, 0.2, -0.1, 0.3, 12.0, -0.2, 0.9, 0.25, -0.12, 0.28, 12.3, -0.19;
+  using AD = Dual<24>;
+  Eigen::Matrix<AD, 12, 1> x_ad, x_dot_ad;
+  for (int k = 0; k < 12; ++k) {
+    x_ad[k] = AD::variable(x[k], k);
+    x_dot_ad[k] = AD::variable(x_dot[k], 12 + k);
+  }
+  const Eigen::Matrix<AD, 12, 1> q = rig::bushing_forces<AD>(c, x_ad, x_dot_ad);
+  const Eigen::Matrix<double, 12, 1> q0 = rig::bushing_forces<double>(c, x, x_dot);
+  // Action and reaction: the forces on rim and hub are opposite.
+  CHECK((q0.segment<3>(0) + q0.segment<3>(6)).norm() < 1e-9 * q0.segment<3>(0).norm());
+  const double e = 1e-7;
+  for (int k = 0; k < 24; ++k) {
+    Eigen::Matrix<double, 12, 1> xp = x, xm = x, vp = x_dot, vm = x_dot;
+    (k < 12 ? xp[k] : vp[k - 12]) += e;
+    (k < 12 ? xm[k] : vm[k - 12]) -= e;
+    const Eigen::Matrix<double, 12, 1> fd =
+        (rig::bushing_forces<double>(c, xp, vp) - rig::bushing_forces<double>(c, xm, vm)) / (2 * e);
+    for (int row = 0; row < 12; ++row) {
+      INFO("row " << row << ", variable " << k);
+      CHECK(q[row].derivative[k] == Approx(fd[row]).margin(1e-5 * (1.0 + std::abs(fd[row]))));
+    }
+  }
+  CHECK_THROWS_AS((rig::HubCoupling{0.0}.validate()), ArgumentError);
+}
+
+TEST_CASE("hub coupling (33.3.1.3): the loaded hub carries the load through the bushing (deflection load / k_z) onto "
+          "the tire, and the wheel on the bushing of a held hub oscillates at sqrt(k / m)",
+          "[rig][slow]") {
+  rig::RigTire<> tire = on_rig(bundled_tire(), 8, 36);
+  const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
+  const int rim = tire.model().rim_first();
+  using Coupled = rig::HubCoupledSystem<element::CraigBamptonTrapezoid, rig::RigTire<>::Law>;
+  integrate::GeneralizedAlphaOptions alpha;
+  alpha.rho_infinity = 0.5;
+  alpha.step = 5e-4;
+  alpha.keep_decomposition_steps = 10;
+  {
+    // Static: the hub free in height under 3 kN, the bushing soft vertically.
+    rig::HubCoupling coupling;
+    coupling.translational_stiffness.z() = 2e5;
+    coupling.translational_damping.z() = 3000.0;
+    tire::RimSupport hub_joint = tire::RimSupport::vertical_load(rig::RimPose::Zero(), -3000.0);
+    hub_joint.damping[2] = 2000.0;
+    contact::ContactData contact_data(tire.contact_model(false).layout);
+    Coupled system(tire.model(), tire.data(), hub_joint, coupling, tire.contact_model(false), contact_data,
+                   tire.ground());
+    Eigen::Matrix<double, 6, 1> hub = Eigen::Matrix<double, 6, 1>::Zero();
+    hub[2] = loaded.q[rim + 2];  // the bushing unloaded at the start
+    const VectorX q0 = system.system_coordinates(loaded.q, hub);
+    system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
+    integrate::EquilibriumByIntegrationOptions rest;
+    rest.kinetic_energy_threshold = 1e-6;
+    rest.settle_time = 0.02;
+    rest.maximum_time = 2.0;
+    const integrate::EquilibriumByIntegrationResult r =
+        integrate::equilibrium_by_integration<integrate::GeneralizedAlpha>(system, alpha, 0.0, q0, rest);
+    REQUIRE(r.converged);
+    system.evaluate(r.time, r.q, VectorX::Zero(r.q.size()), VectorX::Zero(r.q.size()), false);
+    system.accept_step(r.time, r.q, VectorX::Zero(r.q.size()));
+    const double hub_height = r.q[system.hub_index(2)], rim_height = r.q[rim + 2];
+    WARN("hub coupling at 3 kN: bushing deflection " << 1e3 * (rim_height - hub_height) << " mm (load / k_z = "
+         << 1e3 * 3000.0 / 2e5 << " mm), rim height " << rim_height << " m against " << loaded.q[rim + 2]
+         << " m without the coupling, sum N " << contact_data.totals.normal_force << " N, at rest after " << r.time
+         << " s");
+    CHECK((rim_height - hub_height) * 2e5 == Approx(3000.0).epsilon(0.005));
+    CHECK(contact_data.totals.normal_force == Approx(3000.0).epsilon(0.005));
+    CHECK(rim_height == Approx(loaded.q[rim + 2]).margin(1e-4));
+  }
+  {
+    // Dynamic: the hub held, the wheel in the air on a vertical bushing of 6 Hz.
+    const road::Ground far_road = road::fixed_ground(std::make_shared<road::FlatRoad>(-10.0));
+    const double wheel_mass = tire.model().shell_mass + tire.description().rim.mass, frequency = 6.0;
+    rig::HubCoupling coupling;
+    coupling.translational_stiffness.z() = wheel_mass * std::pow(2.0 * M_PI * frequency, 2);
+    coupling.translational_damping.z() = 0.0;
+    contact::ContactData contact_data(tire.contact_model().layout);
+    Coupled system(tire.model(), tire.data(), tire::RimSupport::held_at(rig::RimPose::Zero()), coupling,
+                   tire.contact_model(), contact_data, far_road);
+    VectorX q0 = system.system_coordinates(tire.inflated().q, Eigen::Matrix<double, 6, 1>::Zero());
+    q0[rim + 2] += 3e-3;
+    alpha.rho_infinity = 1.0;
+    alpha.step = 1e-3;
+    integrate::Simulation<Coupled, integrate::GeneralizedAlpha> simulation(system, alpha, 0.0, q0,
+                                                                           VectorX::Zero(q0.size()));
+    std::vector<double> times, heights;
+    simulation.add_observer([&](double t, const VectorX& q, const VectorX&) {
+      times.push_back(t);
+      heights.push_back(q[rim + 2]);
+    });
+    REQUIRE(simulation.run_to(0.6).completed);
+    std::vector<double> crossings;
+    for (std::size_t k = 0; k + 1 < heights.size(); ++k)
+      if (heights[k] < 0.0 && heights[k + 1] >= 0.0)
+        crossings.push_back(times[k] + (times[k + 1] - times[k]) * (-heights[k]) / (heights[k + 1] - heights[k]));
+    REQUIRE(crossings.size() >= 3);
+    const double period = (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+    WARN("wheel on the hub bushing: period " << period << " s (1 / f = " << 1.0 / frequency << " s)");
+    // The tire on its sidewalls adds a little compliance between rim and tread mass: within 2 %.
+    CHECK(period == Approx(1.0 / frequency).epsilon(0.02));
+  }
+}
