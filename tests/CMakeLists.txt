@@ -13,7 +13,7 @@ set(FETIRE_TEST_DEFINITIONS
   FETIRE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
 
-foreach(group core material mesh io road element shell tire solve integrate contact rig)
+foreach(group core material mesh io road element shell tire solve integrate contact rig massless)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/*.cpp)
   if(sources)
     add_executable(test_${group} ${sources} $<TARGET_OBJECTS:fetire_catch_main>)
