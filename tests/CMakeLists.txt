@@ -39,6 +39,14 @@ add_subdirectory(install)
 # fetire bounce run as a user would: a 0.1 m drop on a coarse mesh (one impact, a few
 # seconds) with its JSON, CSV and PNG checked, and bad options refused with exit status 1.
 find_package(Python3 COMPONENTS Interpreter)
+
+# No test name may hold ';' (ctest splits the name in two and both halves fail) or '[' ']'
+# (Catch2 reads them as tags): checked over the sources, before any test program runs.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "tests: no test name holds a semicolon or a square bracket"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_test_names.py
+                   ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
 if(TARGET fetire_cli AND Python3_Interpreter_FOUND)
   set(check_bounce ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_bounce.py)
   add_test(NAME "tools: fetire bounce writes the result JSON, the history CSV and the plot"

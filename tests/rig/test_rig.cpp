@@ -414,9 +414,9 @@ TEST_CASE("rig drive forward (33.3.13.5): driven by a torque, the wheel reaches 
   CHECK(speed / spin < tire.overall_radius());
 }
 
-TEST_CASE("rig series (33.3.14.1): per load every test in order; slip and cornering stiffness positive and rising "
-          "with load, |F| <= f0 N, Mz peaking at a smaller angle than Fy, r_e0 between loaded radius and R0; "
-          "interrupted after one load and resumed, the finished load kept",
+TEST_CASE("rig series (33.3.14.1): per load every test in order, slip and cornering stiffness positive and rising "
+          "with load, |F| <= f0 N, Mz peaking at a smaller angle than Fy, r_e0 between loaded radius and R0, "
+          "interrupted after one load and resumed with the finished load kept",
           "[rig][slow]") {
   rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
   rig::SeriesOptions options;
