@@ -3,14 +3,11 @@
 // which take minutes to compile: the rest of the program compiles beside it.
 
 #include "commands.hpp"
+#include "plot_script.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,11 +19,6 @@
 #include "fetire/io/tire_file.hpp"
 #include "fetire/rig/bounce_test.hpp"
 
-#ifndef FETIRE_TOOLS_DIR
-#define FETIRE_TOOLS_DIR "" // set by tools/CMakeLists.txt; without it there is no plot script
-#endif
-
-extern char** environ;
 
 namespace fetire::cli {
 namespace {
@@ -79,35 +71,6 @@ void write_csv(const std::string& file, const rig::BounceTestResult& r) {
   if (!out) throw FileError(file, "(file)", "'" + file + "'", "a writable file");
 }
 
-/// Runs `python3 plot-bounce.py csv png title` without a shell (file names may hold any
-/// character). A missing python3 or matplotlib is a warning, never an error: the JSON and
-/// the CSV are the results, the picture is a convenience. \return true if the PNG was written
-bool plot(const std::string& csv_file, const std::string& png_file, const std::string& title) {
-  const std::filesystem::path script = std::filesystem::path(FETIRE_TOOLS_DIR) / "plot-bounce.py";
-  std::error_code ignored;
-  if (!std::filesystem::exists(script, ignored)) {
-    std::cerr << "fetire bounce: warning: no plot: " << script << " not found (plot " << csv_file
-              << " with tools/plot-bounce.py)\n";
-    return false;
-  }
-  std::vector<std::string> args{"python3", script.string(), csv_file, png_file, title};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawn_error = posix_spawnp(&pid, "python3", nullptr, nullptr, argv.data(), environ);
-  if (spawn_error != 0) {
-    std::cerr << "fetire bounce: warning: no plot: cannot run python3 (" << std::strerror(spawn_error)
-              << "); install python3 and python3-matplotlib\n";
-    return false;
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
-  std::cerr << "fetire bounce: warning: no plot: " << script.filename().string() << " failed (see above; "
-            << "it needs python3-matplotlib)\n";
-  return false;
-}
 
 } // namespace
 
@@ -173,7 +136,8 @@ int run_bounce(const BounceCommand& command) {
     title << tire.name << ": drop " << command.drop_height << " m, beta " << result.beta << " s";
     std::error_code ignored;
     std::filesystem::remove(png_file, ignored);  // a failed plot must not leave the last run's picture
-    if (plot(csv_file, png_file, title.str())) std::cout << "  plot: " << png_file << '\n';
+    if (run_plot_script("fetire bounce", "plot-bounce.py", {csv_file, png_file, title.str()}))
+      std::cout << "  plot: " << png_file << '\n';
   }
   if (!result.run.completed) {
     std::cerr << "fetire bounce: the integration stopped at t = " << result.run.time << " s of " << command.duration

@@ -7,20 +7,17 @@
 // the series' `finished` loads.
 
 #include "commands.hpp"
+#include "plot_script.hpp"
 
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cassert>
 #include <cctype>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -39,11 +36,6 @@
 #include "fetire/io/vtk.hpp"
 #include "fetire/rig/series.hpp"
 
-#ifndef FETIRE_TOOLS_DIR
-#define FETIRE_TOOLS_DIR "" // set by tools/CMakeLists.txt; without it there is no plot script
-#endif
-
-extern char** environ;
 
 namespace fetire::cli {
 namespace {
@@ -246,34 +238,6 @@ void write_json_atomically(const std::string& file, const nlohmann::ordered_json
   if (error) throw FileError(file, "(file)", "'" + file + "'", "a writable file (" + error.message() + ")");
 }
 
-/// Runs `python3 plot-rig.py rig.json` without a shell (file names may hold any character).
-/// A missing python3 or matplotlib is a warning: the JSON and the CSVs are the results.
-/// \return true if the plots were written
-bool plot(const std::string& json_file) {
-  const std::filesystem::path script = std::filesystem::path(FETIRE_TOOLS_DIR) / "plot-rig.py";
-  std::error_code ignored;
-  if (!std::filesystem::exists(script, ignored)) {
-    std::cerr << "fetire rig: warning: no plots: " << script << " not found (plot " << json_file
-              << " with tools/plot-rig.py)\n";
-    return false;
-  }
-  std::vector<std::string> args{"python3", script.string(), json_file};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawn_error = posix_spawnp(&pid, "python3", nullptr, nullptr, argv.data(), environ);
-  if (spawn_error != 0) {
-    std::cerr << "fetire rig: warning: no plots: cannot run python3 (" << std::strerror(spawn_error)
-              << "); install python3 and python3-matplotlib\n";
-    return false;
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
-  std::cerr << "fetire rig: warning: no plots: plot-rig.py failed (see above; it needs python3-matplotlib)\n";
-  return false;
-}
 
 /// The static table and the curves' peaks.
 void print_summary(std::ostream& out, const rig::SeriesResult& series) {
@@ -538,7 +502,8 @@ int run_rig(const RigCommand& command) {
   std::cout << '\n';
 
   if (command.plots && !interrupted && !series.loads.empty()) {
-    if (plot(json_file)) std::cout << "  plots: " << (directory / "*.png").string() << '\n';
+    if (run_plot_script("fetire rig", "plot-rig.py", {json_file}))
+      std::cout << "  plots: " << (directory / "*.png").string() << '\n';
   }
   if (!series.completed) {
     std::ostringstream where;

@@ -208,7 +208,7 @@ def check_pngs(directory, p):
                     ok = f.read(8) == b"\x89PNG\r\n\x1a\n"
             check(ok, f"{png} is written (a PNG file)")
     else:
-        check("warning: no plots" in p.stderr, "without matplotlib: a warning that there are no plots")
+        check("warning: no plot" in p.stderr, "without matplotlib: a warning that there are no plots")
         left = [png for png in PNGS if os.path.exists(os.path.join(directory, png))]
         check(not left, f"without matplotlib: no PNG (found {left})")
 
