@@ -187,11 +187,6 @@ public:
 
   /// All wheel coordinates (the rim free: the system's first ones).
   VectorX wheel_coordinates(const VectorX& q) const { return q.head(wheel_size_); }
-  /// The hub's six coordinates at the last evaluation of `q` (held ones as prescribed).
-  Eigen::Matrix<double, 6, 1> hub_coordinates(double t, const VectorX& q) {
-    set_hub(t, q, VectorX::Zero(q.size()), VectorX::Zero(q.size()));
-    return hub_q_;
-  }
   /// The system's coordinates from the wheel's and the hub's six.
   VectorX system_coordinates(const VectorX& wheel_q, const Eigen::Matrix<double, 6, 1>& hub_q) const {
     VectorX q(size());
