@@ -15,5 +15,6 @@
 #include "fetire/rig/standing_turn.hpp"
 #include "fetire/rig/drive_forward.hpp"
 #include "fetire/rig/hub_coupling.hpp"
+#include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/series.hpp"
 #include "fetire/rig/bounce_test.hpp"

@@ -247,6 +247,7 @@ TEST_CASE("rig result file: every field of a series and its settings survives wr
   CHECK(o.statics.shift == same(o0.statics.shift));
   CHECK(o.statics.yaw == same(o0.statics.yaw));
   CHECK(o.statics.load_step == o0.statics.load_step);
+  CHECK_FALSE(i.hub_coupling.has_value());  // the sample has none: no key written, none read
 
   const rig::SeriesResult& s = file.series;
   CHECK(s.unloaded_radius == series.unloaded_radius);
@@ -420,6 +421,36 @@ TEST_CASE("rig result file: a missing key, a wrong type or curves of differing l
   document = minimal_document();
   document["curves"][0]["lateral"]["FrPower_w"] = json::array({1.0, 2.0, 3.0});
   require_file_error("misspelt_key", document, "curves[0].lateral.FrPower_w");
+
+  {
+    // A hub coupling survives the round trip; a negative bushing damping is refused.
+    io::RigResultInfo coupled = sample_info();
+    rig::HubCoupling c;
+    c.hub_mass = 2.5;
+    c.hub_inertia = Vector3(0.02, 0.03, 0.04);
+    c.translational_stiffness = Vector3(2e5, 1.5e5, 3e5);
+    c.translational_damping = Vector3(10.0, 0.0, 30.0);
+    c.rotational_stiffness = Vector3(1e8, 2e8, 3e8);
+    c.rotational_damping = Vector3(1.0, 2.0, 0.0);
+    coupled.hub_coupling = c;
+    document = json::parse(io::rig_result_json(sample_series(), coupled).dump());
+    const std::string coupled_path = output_file("rig_result_hub_coupling.json");
+    write_file(coupled_path, document.dump(2));
+    const io::RigResultFile read = io::read_rig_result(coupled_path);
+    REQUIRE(read.info.hub_coupling.has_value());
+    const rig::HubCoupling& r = *read.info.hub_coupling;
+    CHECK(r.hub_mass == c.hub_mass);
+    CHECK(r.hub_inertia == c.hub_inertia);
+    CHECK(r.translational_stiffness == c.translational_stiffness);
+    CHECK(r.translational_damping == c.translational_damping);
+    CHECK(r.rotational_stiffness == c.rotational_stiffness);
+    CHECK(r.rotational_damping == c.rotational_damping);
+    document["settings"]["hub_coupling"]["rotational_damping_Nm_s_per_rad"][1] = -2.0;
+    require_file_error("hub_damping", document, "settings.hub_coupling");
+    document = json::parse(io::rig_result_json(sample_series(), coupled).dump());
+    document["settings"]["hub_coupling"]["hub_inertia_kg_m2"] = json::array({0.1, 0.1});
+    require_file_error("hub_inertia", document, "settings.hub_coupling.hub_inertia_kg_m2");
+  }
 
   document = json::parse(io::rig_result_json(sample_series(), sample_info()).dump());
   document["settings"]["lateral"].erase("hold_time_s");

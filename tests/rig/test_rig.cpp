@@ -650,3 +650,63 @@ TEST_CASE("hub coupling (33.3.1.3): the loaded hub carries the load through the 
     CHECK(period == Approx(1.0 / frequency).epsilon(0.02));
   }
 }
+
+TEST_CASE("hub coupling (33.3.1.3): the rig's tests run on the hub, a soft bushing and the tire measure as springs in "
+          "series, and a stiff one rolls as the rigid hub",
+          "[rig][slow]") {
+  const double load = 3000.0;
+  rig::RigTire<> rigid = on_rig(bundled_tire(), 8, 36);
+  const rig::LoadedState rigid_loaded = rig::loaded_equilibrium(rigid, load);
+  const double rigid_unloaded = rig::minimum_load_equilibrium(rigid).hub_height;
+  const rig::StaticResult rigid_static = rig::static_tests(rigid, rigid_loaded, rigid_unloaded);
+  CHECK(rigid_loaded.hub_height == rigid_loaded.centre_height);  // without coupling the rim is the hub
+
+  // A bushing as soft as the tire in translation, stiff in rotation: the rim's pitch under Fx
+  // then moves the contact by about Fx r^2 / K_r, 2e-4 of the shift. (Stiffer, 1e9, puts the
+  // round-off of K_r theta above the static solve's tolerance.)
+  rig::RigTireOptions options;
+  options.segments = 8;
+  options.sections = 36;
+  rig::HubCoupling bushing;
+  bushing.translational_stiffness = Vector3(2e5, 1.5e5, 3e5);
+  bushing.rotational_stiffness = Vector3::Constant(1e8);
+  options.hub_coupling = bushing;
+  rig::RigTire<> coupled(bundled_tire(), options);
+  const rig::LoadedState coupled_loaded = rig::loaded_equilibrium(coupled, load);
+  const double coupled_unloaded = rig::minimum_load_equilibrium(coupled).hub_height;
+  const rig::StaticResult coupled_static = rig::static_tests(coupled, coupled_loaded, coupled_unloaded);
+
+  const auto in_series = [](double tire, double spring) { return 1.0 / (1.0 / tire + 1.0 / spring); };
+  WARN("hub coupling at " << load << " N: Kx " << coupled_static.kx << " (series " << in_series(rigid_static.kx, 2e5)
+       << "), Ky " << coupled_static.ky << " (" << in_series(rigid_static.ky, 1.5e5) << "), Kz " << coupled_static.kz
+       << " (" << in_series(rigid_static.kz, 3e5) << ") N/m; deflection " << 1e3 * coupled_static.deflection
+       << " mm (tire " << 1e3 * rigid_static.deflection << " + bushing "
+       << 1e3 * (load - rigid.tire_weight()) / 3e5 << "); bushing deflection "
+       << 1e3 * (coupled_loaded.centre_height - coupled_loaded.hub_height) << " mm");
+  CHECK(coupled_static.kx == Approx(in_series(rigid_static.kx, 2e5)).epsilon(0.002));
+  CHECK(coupled_static.ky == Approx(in_series(rigid_static.ky, 1.5e5)).epsilon(0.002));
+  CHECK(coupled_static.kz == Approx(in_series(rigid_static.kz, 3e5)).epsilon(0.002));
+  // The yaw stiffness is the tire's in series with the bushing's (1e8 N m/rad).
+  CHECK(coupled_static.kaz == Approx(in_series(rigid_static.kaz, 1e8)).epsilon(0.002));
+  CHECK(coupled_loaded.centre_height - coupled_loaded.hub_height == Approx(load / 3e5).epsilon(0.005));
+  CHECK(coupled_loaded.centre_height == Approx(rigid_loaded.centre_height).margin(2e-5));
+  CHECK(coupled_static.deflection ==
+        Approx(rigid_static.deflection + (load - rigid.tire_weight()) / 3e5).margin(2e-5));
+
+  // Rolling on the default bushing (1e7 N/m, 1e6 N m/rad): the rig's free-rolling test gives
+  // the rigid hub's effective radius.
+  rig::RigTireOptions stiff = options;
+  stiff.hub_coupling = rig::HubCoupling{};
+  rig::RigTire<> stiff_rig(bundled_tire(), stiff);
+  const rig::LoadedState stiff_loaded = rig::loaded_equilibrium(stiff_rig, load);
+  const rig::FreeRollingResult stiff_rolling = rig::free_rolling(stiff_rig, stiff_loaded);
+  const rig::FreeRollingResult rigid_rolling = rig::free_rolling(rigid, rigid_loaded);
+  REQUIRE(stiff_rolling.run.completed);
+  REQUIRE(rigid_rolling.run.completed);
+  WARN("free rolling at 3 kN on 8x36: r_e0 " << stiff_rolling.effective_radius << " m on the bushing, "
+       << rigid_rolling.effective_radius << " m on the rigid hub; Fx " << stiff_rolling.longitudinal_force << " / "
+       << rigid_rolling.longitudinal_force << " N; " << stiff_rolling.statistics.steps << " / "
+       << rigid_rolling.statistics.steps << " steps");
+  CHECK(stiff_rolling.effective_radius == Approx(rigid_rolling.effective_radius).margin(1e-4));
+  CHECK(stiff_rolling.normal_force == Approx(load).epsilon(0.01));
+}

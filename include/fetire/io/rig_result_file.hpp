@@ -22,6 +22,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -43,6 +44,7 @@ struct RigResultInfo {
   std::size_t sections = 0;   ///< n_alpha used
   long long coordinates = 0;  ///< wheel coordinates of the model
   rig::SeriesOptions settings;  ///< the series' settings (settings.loads: all loads asked for)
+  std::optional<rig::HubCoupling> hub_coupling;  ///< the bushing between hub and rim, if the rig had one
   double wall_time = 0.0;     ///< s, wall-clock time of the run (summed over resumed runs)
 };
 
@@ -272,6 +274,17 @@ inline nlohmann::ordered_json rig_result_json(const rig::SeriesResult& series, c
   statics["shift_mm"] = 1e3 * o.statics.shift;
   statics["yaw_deg"] = detail::degrees_per_radian * o.statics.yaw;
   statics["load_step"] = o.statics.load_step;
+  if (info.hub_coupling) {
+    const rig::HubCoupling& c = *info.hub_coupling;
+    const auto triple = [](const Vector3& v) { return std::vector<double>{v.x(), v.y(), v.z()}; };
+    nlohmann::ordered_json& coupling = settings["hub_coupling"];
+    coupling["hub_mass_kg"] = c.hub_mass;
+    coupling["hub_inertia_kg_m2"] = triple(c.hub_inertia);
+    coupling["translational_stiffness_N_per_m"] = triple(c.translational_stiffness);
+    coupling["translational_damping_N_s_per_m"] = triple(c.translational_damping);
+    coupling["rotational_stiffness_Nm_per_rad"] = triple(c.rotational_stiffness);
+    coupling["rotational_damping_Nm_s_per_rad"] = triple(c.rotational_damping);
+  }
   return j;
 }
 
@@ -436,7 +449,8 @@ inline RigResultFile read_rig_result(const std::string& file) {
   if (out.has_settings) {
     const JsonReader g = root["settings"];
     g.only_keys({"loads_N", "n_s", "n_alpha", "speed_m_per_s", "longitudinal", "lateral", "free_rolling_time_s",
-                 "free_rolling_averaging_time_s", "settle_time_s", "standing_turn", "integrator", "statics"});
+                 "free_rolling_averaging_time_s", "settle_time_s", "standing_turn", "integrator", "statics",
+                 "hub_coupling"});
     o.loads = detail::numbers(g["loads_N"], std::string::npos, "");
     info.segments = g["n_s"].integer_in(1, 100000, "profile segments");
     info.sections = g["n_alpha"].integer_in(1, 100000, "sections");
@@ -460,6 +474,29 @@ inline RigResultFile read_rig_result(const std::string& file) {
     o.statics.shift = 1e-3 * statics["shift_mm"].positive();
     o.statics.yaw = statics["yaw_deg"].positive() / detail::degrees_per_radian;
     o.statics.load_step = statics["load_step"].number_in(0.0, 0.5);
+    if (g.has("hub_coupling")) {
+      const JsonReader c = g["hub_coupling"];
+      c.only_keys({"hub_mass_kg", "hub_inertia_kg_m2", "translational_stiffness_N_per_m",
+                   "translational_damping_N_s_per_m", "rotational_stiffness_Nm_per_rad",
+                   "rotational_damping_Nm_s_per_rad"});
+      const auto triple = [&c](const char* name) {
+        const std::vector<double> v = detail::numbers(c[name], 3, "the hub axes x, y, z");
+        return Vector3(v[0], v[1], v[2]);
+      };
+      rig::HubCoupling coupling;
+      coupling.hub_mass = c["hub_mass_kg"].positive();
+      coupling.hub_inertia = triple("hub_inertia_kg_m2");
+      coupling.translational_stiffness = triple("translational_stiffness_N_per_m");
+      coupling.translational_damping = triple("translational_damping_N_s_per_m");
+      coupling.rotational_stiffness = triple("rotational_stiffness_Nm_per_rad");
+      coupling.rotational_damping = triple("rotational_damping_Nm_s_per_rad");
+      try {
+        coupling.validate();
+      } catch (const ArgumentError& e) {
+        c.fail(std::string("a physical bushing (") + e.what() + ")");
+      }
+      info.hub_coupling = coupling;
+    }
   }
   return out;
 }

@@ -15,6 +15,7 @@
 #include "fetire/integrate/simulation.hpp"
 #include "fetire/rig/free_rolling.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
 #include "fetire/tire/tire_system.hpp"
@@ -55,9 +56,9 @@ DriveForwardResult drive_forward(RigTire<E>& rig, const LoadedState& at, const D
   support.held[0] = false;
   support.damping[0] = options.longitudinal_damping;
   support.applied[4] = options.traction_torque;
-  using System = typename RigTire<E>::System;
-  System system(rig.model(), rig.data(), support, rig.contact_model(true), contact_data, rig.ground());
-  const VectorX q0 = system.system_coordinates(at.q);
+  using System = RigSystem<E>;
+  System system(rig, support, true, contact_data, rig.ground());
+  const VectorX q0 = system.system_coordinates(at.q, at.hub_pose);
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0,
                                                                         VectorX::Zero(q0.size()));

@@ -15,6 +15,7 @@
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/integrate/simulation.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
 #include "fetire/road/ground.hpp"
@@ -74,16 +75,17 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
   rig.reset_element_frames();
   contact::ContactData contact_data(rig.contact_model(true).layout);
   road::Ground ground = rig.ground();  // at rest while the anchors are set, then pulled
-  using System = typename RigTire<E>::System;
-  System system(rig.model(), rig.data(), tire::RimSupport::free_rolling(detail::rest_pose(), -at.load),
-                rig.contact_model(true), contact_data, ground);
-  const VectorX q0 = system.system_coordinates(at.q);
+  using System = RigSystem<E>;
+  System system(rig, tire::RimSupport::free_rolling(detail::rest_pose(), -at.load), true, contact_data, ground);
+  const VectorX q0 = system.system_coordinates(at.q, at.hub_pose);
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
   ground.velocity = Vector3(-options.speed, 0.0, 0.0);  // the Ground pulled backwards: the wheel rolls forward
 
-  const Eigen::Index spin = system.size() - 1, height = system.size() - 2;  // free rolling: z, then pi_y
+  // The rim's spin and height (with hub coupling the hub spins along: its spin is free too).
+  const Eigen::Index spin = system.rim_index(4), height = system.rim_index(2);
   VectorX q_dot0 = VectorX::Zero(q0.size());
   q_dot0[spin] = options.speed / at.centre_height;
+  if (system.hub_index(4) >= 0) q_dot0[system.hub_index(4)] = q_dot0[spin];
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0, q_dot0);
   detail::attach(simulation, monitor, system, contact_data);
 

@@ -194,6 +194,13 @@ public:
     for (std::size_t j = 0; j < hub_free_.size(); ++j) q[wheel_size_ + static_cast<Eigen::Index>(j)] = hub_q[hub_free_[j]];
     return q;
   }
+  /// The hub's six coordinates: the free ones from the system's q, the held ones as the joint
+  /// set them at the last evaluation (its pose before any).
+  Eigen::Matrix<double, 6, 1> hub_pose(const VectorX& q) const {
+    Eigen::Matrix<double, 6, 1> pose = hub_q_;
+    for (std::size_t j = 0; j < hub_free_.size(); ++j) pose[hub_free_[j]] = q[wheel_size_ + static_cast<Eigen::Index>(j)];
+    return pose;
+  }
   /// The system index of free hub coordinate k (0..5), or -1 if it is held.
   Eigen::Index hub_index(int k) const {
     for (std::size_t j = 0; j < hub_free_.size(); ++j)

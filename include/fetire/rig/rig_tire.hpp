@@ -11,12 +11,14 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 
 #include "fetire/contact/brush_stribeck.hpp"
 #include "fetire/contact/road_contact.hpp"
 #include "fetire/core/error.hpp"
 #include "fetire/element/craig_bampton.hpp"
 #include "fetire/road/flat_road.hpp"
+#include "fetire/rig/hub_coupling.hpp"
 #include "fetire/road/ground.hpp"
 #include "fetire/tire/description.hpp"
 #include "fetire/tire/inflation.hpp"
@@ -31,6 +33,9 @@ struct RigTireOptions {
   std::size_t sections = 0;  ///< n_alpha, elements around; 0 keeps the tire file's
   unsigned threads = 0;      ///< element evaluation threads; 0: hardware concurrency
   bool gravity = false;      ///< the manual's eg: gravity (9.81 m/s^2 along -Z) on the wheel
+  /// The "Hub coupling" bushing between hub and rim (33.3.1.3); none (the default): the rim
+  /// is the hub. Every test then runs on rig::RigSystem's coupled form.
+  std::optional<HubCoupling> hub_coupling;
 };
 
 /// The rim's coordinates (x, y, z, pi_x, pi_y, pi_z): m and rad (33.2.2).
@@ -41,6 +46,7 @@ template <element::ElementFormulation E = element::CraigBamptonTrapezoid>
 class RigTire {
 public:
   using Law = contact::BrushStribeck;
+  /// The direct form of the rig system (the rim is the hub); the rig tests use RigSystem<E>.
   using System = tire::TireSystem<E, Law>;
 
   /// Builds and inflates the tire of `description` (mesh sizes from `options` if set).
@@ -51,7 +57,10 @@ public:
         inflated_(tire::inflated_equilibrium(model_, data_)),
         contact_(contact::make_contact_model(model_.mesh, description_, contact::brush_stribeck_from(description_.contact))),
         frictionless_(without_friction(contact_)),
-        ground_(road::fixed_ground(std::make_shared<road::FlatRoad>(road_height()))) {}
+        ground_(road::fixed_ground(std::make_shared<road::FlatRoad>(road_height()))),
+        hub_coupling_(options.hub_coupling) {
+    if (hub_coupling_) hub_coupling_->validate();
+  }
   RigTire(const RigTire&) = delete;
   RigTire& operator=(const RigTire&) = delete;
 
@@ -62,6 +71,8 @@ public:
   const tire::InflationResult& inflated() const { return inflated_; }
   /// The bristle contact with the tire file's friction, or (false) with friction off.
   const contact::ContactModel<Law>& contact_model(bool friction = true) const { return friction ? contact_ : frictionless_; }
+  /// The bushing between hub and rim, if the rig has one.
+  const std::optional<HubCoupling>& hub_coupling() const { return hub_coupling_; }
   /// The fixed flat road (the ground at rest).
   const road::Ground& ground() const { return ground_; }
   /// Starts every element's frame solve (33.2) from its reference placement again. The frames
@@ -102,6 +113,7 @@ private:
   contact::ContactModel<Law> contact_;
   contact::ContactModel<Law> frictionless_;
   road::Ground ground_;
+  std::optional<HubCoupling> hub_coupling_;
 };
 
 } // namespace fetire::rig

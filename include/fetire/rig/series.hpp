@@ -168,7 +168,7 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
     series.message = std::string(series_test_name(SeriesTest::minimum_load)) + " failed: " + e.what();
     return series;
   }
-  series.unloaded_radius = series.loads.empty() ? minimum.centre_height : finished_unloaded_radius;
+  series.unloaded_radius = series.loads.empty() ? minimum.hub_height : finished_unloaded_radius;
   LoadedState previous = minimum;
   for (std::size_t i = series.loads.size(); i < options.loads.size(); ++i) {
     if (stop_now()) {

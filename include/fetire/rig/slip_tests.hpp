@@ -35,6 +35,7 @@
 #include "fetire/rig/controls.hpp"
 #include "fetire/rig/free_rolling.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
 #include "fetire/road/ground.hpp"
@@ -127,9 +128,9 @@ SlipRun run_slip_program(RigTire<E>& rig, const LoadedState& at, double speed, t
   tire::RimSupport support = tire::RimSupport::vertical_load(detail::rest_pose(), -at.load);
   support.motion[4] = std::move(spin);
   support.motion[5] = std::move(yaw);
-  using System = typename RigTire<E>::System;
-  System system(rig.model(), rig.data(), support, rig.contact_model(true), contact_data, ground);
-  const VectorX q0 = system.system_coordinates(at.q);
+  using System = RigSystem<E>;
+  System system(rig, support, true, contact_data, ground);
+  const VectorX q0 = system.system_coordinates(at.q, at.hub_pose);
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));  // anchors at the resting contact points
   ground.velocity = Vector3(-speed, 0.0, 0.0);
   // The nodes start with the rim's spin (their coordinates are relative to the rim): zero rates.
@@ -218,7 +219,7 @@ LateralSlipCurve lateral_slip_test(RigTire<E>& rig, const LoadedState& at, Later
   options.program.start = options.settle_time;
   options.program.validate();
 
-  const double spin_rate = options.speed / options.effective_radius, spin0 = at.q[rig.model().rim_first() + 4];
+  const double spin_rate = options.speed / options.effective_radius, spin0 = at.hub_pose[4];
   const detail::SlipRun run = detail::run_slip_program(
       rig, at, options.speed,
       [spin_rate, spin0](double t) { return tire::PrescribedValue{spin0 + spin_rate * t, spin_rate, 0.0}; },
@@ -326,7 +327,7 @@ LongitudinalSlipCurve longitudinal_slip_test(RigTire<E>& rig, const LoadedState&
   options.program.start = options.settle_time;
   options.program.validate();
 
-  const double angle0 = at.q[rig.model().rim_first() + 4];
+  const double angle0 = at.hub_pose[4];
   const detail::SlipRun run = detail::run_slip_program(
       rig, at, options.speed, spin_for_slip(options.program, options.speed, options.effective_radius, angle0),
       constant_control(0.0), options.program, options.integrator, monitor);

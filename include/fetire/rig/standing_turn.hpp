@@ -20,6 +20,7 @@
 #include "fetire/rig/controls.hpp"
 #include "fetire/rig/free_rolling.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
 #include "fetire/tire/tire_system.hpp"
@@ -57,12 +58,12 @@ StandingTurnResult standing_turn(RigTire<E>& rig, const LoadedState& at, const S
   rig.reset_element_frames();
   contact::ContactData contact_data(rig.contact_model(true).layout);
   tire::RimSupport support = tire::RimSupport::vertical_load(detail::rest_pose(), -at.load);
-  support.pose[4] = at.q[rig.model().rim_first() + 4];
+  support.pose[4] = at.hub_pose[4];
   const tire::TimeFunction yaw = step_control(0.0, 0.0, options.duration, options.angle);
   support.motion[5] = yaw;
-  using System = typename RigTire<E>::System;
-  System system(rig.model(), rig.data(), support, rig.contact_model(true), contact_data, rig.ground());
-  const VectorX q0 = system.system_coordinates(at.q);
+  using System = RigSystem<E>;
+  System system(rig, support, true, contact_data, rig.ground());
+  const VectorX q0 = system.system_coordinates(at.q, at.hub_pose);
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));  // anchors at the resting contact points
   integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0,
                                                                         VectorX::Zero(q0.size()));

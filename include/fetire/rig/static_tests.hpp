@@ -8,6 +8,9 @@
 ///    then the static solve again from there. The minimum-load equilibrium (load = the tire's
 ///    weight) gives the unloaded radius R0 (33.3.14.1);
 ///  - deflection R0 - (centre height above the road) and contact patch length;
+///  - with a hub coupling (RigTireOptions::hub_coupling) the rig measures at the hub, as a
+///    real rig does: R0, the deflection and Kz from the hub's height, Kx, Ky, Kaz from the
+///    hub's shift and turn, so that tire and bushing act as springs in series;
 ///  - vertical stiffness Kz = dF/d(deflection) from equilibria at load (1 +- load_step);
 ///  - longitudinal and lateral stiffnesses Kx, Ky and the yaw stiffness Kaz: from the loaded
 ///    equilibrium the bristles stick where they touch (anchors at their contact points),
@@ -31,6 +34,7 @@
 #include "fetire/core/error.hpp"
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/integrate/simulation.hpp"
+#include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/solve/nonlinear_system.hpp"
 #include "fetire/tire/static_equilibrium.hpp"
@@ -42,7 +46,12 @@ namespace fetire::rig {
 struct LoadedState {
   double load = 0.0;            ///< hub load, N (downwards)
   VectorX q;                    ///< all wheel coordinates at equilibrium
+  RimPose hub_pose = RimPose::Zero();  ///< the hub's coordinates (without hub coupling: the rim's)
   double centre_height = 0.0;   ///< wheel centre above the road: the loaded radius, m
+  /// The hub's centre above the road, m: what the rig measures (deflection, Kz, R0). Without
+  /// hub coupling the rim is the hub and it equals centre_height; with it, it is lower by the
+  /// bushing's deflection under the load.
+  double hub_height = 0.0;
   contact::ContactTotals totals;             ///< the contact outputs at equilibrium
   std::vector<contact::BristleResult> bristles;  ///< per bristle (contact points, forces)
   int iterations = 0;           ///< nonlinear solver iterations
@@ -75,7 +84,7 @@ struct StaticTestOptions {
 /// Static results at one load (the manual's Figure 33.116 columns).
 struct StaticResult {
   double load = 0.0;                   ///< N
-  double deflection = 0.0;             ///< R0 - centre height, m
+  double deflection = 0.0;             ///< R0 - hub height (without hub coupling: the centre's), m
   double centre_height = 0.0;          ///< loaded radius, m
   double contact_patch_length = 0.0;   ///< m
   double kx = 0.0, ky = 0.0, kz = 0.0; ///< N/m
@@ -92,14 +101,16 @@ namespace detail {
 
 inline RimPose rest_pose() { return RimPose::Zero(); }
 
-/// The static equilibrium of `system` from the wheel coordinates `start`, accepted (the
-/// contact outputs and anchors of `contact_data` describe it afterwards).
+/// The static equilibrium of `system` from the wheel coordinates `start` (the hub where the
+/// rim is), accepted (the contact outputs and anchors of `contact_data` describe it
+/// afterwards): its wheel coordinates, and the hub's in `hub_pose` if given.
 template <element::ElementFormulation E>
-VectorX settle(typename RigTire<E>::System& system, const VectorX& start, const tire::StaticEquilibriumOptions& options,
-               int* iterations = nullptr) {
+VectorX settle(RigSystem<E>& system, const VectorX& start, const tire::StaticEquilibriumOptions& options,
+               int* iterations = nullptr, RimPose* hub_pose = nullptr) {
   const tire::StaticEquilibriumResult rest = tire::static_equilibrium(system, system.system_coordinates(start), 0.0, options);
   system.accept_step(0.0, rest.q, VectorX::Zero(rest.q.size()));
   if (iterations) *iterations = rest.solve.iterations;
+  if (hub_pose) *hub_pose = system.hub_pose(rest.q);
   return system.wheel_coordinates(rest.q);
 }
 
@@ -131,8 +142,7 @@ VectorX rest_by_integration(RigTire<E>& rig, double load, const VectorX& start, 
   contact::ContactData contact_data(rig.contact_model(false).layout);
   tire::RimSupport support = tire::RimSupport::vertical_load(rest_pose(), -load);
   support.damping[2] = options.integration_hub_damping;
-  typename RigTire<E>::System system(rig.model(), rig.data(), support, rig.contact_model(false), contact_data,
-                                     rig.ground());
+  RigSystem<E> system(rig, support, false, contact_data, rig.ground());
   integrate::GeneralizedAlphaOptions alpha;
   alpha.rho_infinity = 0.5;
   alpha.step = 5e-4;
@@ -170,26 +180,27 @@ LoadedState loaded_equilibrium(RigTire<E>& rig, double load, const StaticTestOpt
   require_argument(std::isfinite(load) && load > 0.0, "rig load [N]", load, "> 0");
   rig.reset_element_frames();
   contact::ContactData contact_data(rig.contact_model(false).layout);
-  typename RigTire<E>::System system(rig.model(), rig.data(), tire::RimSupport::vertical_load(detail::rest_pose(), -load),
-                                     rig.contact_model(false), contact_data, rig.ground());
+  RigSystem<E> system(rig, tire::RimSupport::vertical_load(detail::rest_pose(), -load), false, contact_data,
+                      rig.ground());
   LoadedState state;
   state.load = load;
   const VectorX& from = start ? *start : rig.inflated().q;
   if (options.method == EquilibriumMethod::integration) {
     state.q = detail::settle<E>(system, detail::rest_by_integration(rig, load, from, options, state), options.solver,
-                                &state.iterations);
+                                &state.iterations, &state.hub_pose);
   } else {
     try {
-      state.q = detail::settle<E>(system, from, options.solver, &state.iterations);
+      state.q = detail::settle<E>(system, from, options.solver, &state.iterations, &state.hub_pose);
     } catch (const solve::NonlinearSolveError& e) {
       if (options.method == EquilibriumMethod::solve) throw;
       state.solve_failure = e.what();
       rig.reset_element_frames();
       state.q = detail::settle<E>(system, detail::rest_by_integration(rig, load, from, options, state), options.solver,
-                                  &state.iterations);
+                                  &state.iterations, &state.hub_pose);
     }
   }
   state.centre_height = state.q[rig.model().rim_first() + 2] - rig.road_height();
+  state.hub_height = state.hub_pose[2] - rig.road_height();
   state.totals = contact_data.totals;
   state.bristles = contact_data.results;
   return state;
@@ -213,7 +224,7 @@ StaticResult static_tests(RigTire<E>& rig, const LoadedState& at, double unloade
   StaticResult result;
   result.load = at.load;
   result.centre_height = at.centre_height;
-  result.deflection = unloaded_radius - at.centre_height;
+  result.deflection = unloaded_radius - at.hub_height;
   result.contact_patch_length = at.totals.patch_length;
   result.bristles_in_contact = at.totals.bristles_in_contact;
   result.rot_z_sticking_factor = detail::sticking_factor(at.bristles);
@@ -221,7 +232,7 @@ StaticResult static_tests(RigTire<E>& rig, const LoadedState& at, double unloade
   // Kz: equilibria at load (1 +- step), friction off.
   const LoadedState heavier = loaded_equilibrium(rig, at.load * (1.0 + options.load_step), options, &at.q);
   const LoadedState lighter = loaded_equilibrium(rig, at.load * (1.0 - options.load_step), options, &at.q);
-  result.kz = (heavier.load - lighter.load) / (lighter.centre_height - heavier.centre_height);
+  result.kz = (heavier.load - lighter.load) / (lighter.hub_height - heavier.hub_height);
 
   // Kx, Ky, Kaz: the bristles stuck at their loaded contact points, friction on, the hub
   // moved by `offset` (held there) and free in height under the same load.
@@ -230,15 +241,13 @@ StaticResult static_tests(RigTire<E>& rig, const LoadedState& at, double unloade
     {
       // Anchors: accepting the loaded state with friction on sets each touching bristle's
       // anchor at its contact point (no deviation yet).
-      typename RigTire<E>::System at_rest(rig.model(), rig.data(),
-                                          tire::RimSupport::vertical_load(detail::rest_pose(), -at.load),
-                                          rig.contact_model(true), contact_data, rig.ground());
-      at_rest.accept_step(0.0, at_rest.system_coordinates(at.q), VectorX::Zero(at_rest.size()));
+      RigSystem<E> at_rest(rig, tire::RimSupport::vertical_load(detail::rest_pose(), -at.load), true, contact_data,
+                           rig.ground());
+      at_rest.accept_step(0.0, at_rest.system_coordinates(at.q, at.hub_pose), VectorX::Zero(at_rest.size()));
     }
     RimPose pose = detail::rest_pose();
     pose[coordinate] = offset;
-    typename RigTire<E>::System system(rig.model(), rig.data(), tire::RimSupport::vertical_load(pose, -at.load),
-                                       rig.contact_model(true), contact_data, rig.ground());
+    RigSystem<E> system(rig, tire::RimSupport::vertical_load(pose, -at.load), true, contact_data, rig.ground());
     VectorX start = at.q;
     start[rig.model().rim_first() + coordinate] = offset;
     detail::settle<E>(system, start, options.solver);
@@ -261,7 +270,7 @@ StaticResult static_tests(RigTire<E>& rig, const LoadedState& at, double unloade
 /// the minimum-load equilibrium, then per load the equilibrium (started from the previous
 /// one) and the static tests.
 struct StaticSeries {
-  double unloaded_radius = 0.0;        ///< R0, m
+  double unloaded_radius = 0.0;        ///< R0: the hub's height at the minimum load, m
   std::vector<StaticResult> results;   ///< one per load
   std::vector<LoadedState> equilibria; ///< the loaded states (start of the dynamic tests)
 };
@@ -275,7 +284,7 @@ StaticSeries static_series(RigTire<E>& rig, const std::vector<double>& loads, co
                      "ascending loads above the tire's weight (" + std::to_string(rig.tire_weight()) + " N)");
   StaticSeries series;
   const LoadedState minimum = minimum_load_equilibrium(rig, options);
-  series.unloaded_radius = minimum.centre_height;
+  series.unloaded_radius = minimum.hub_height;
   const VectorX* start = &minimum.q;
   for (const double load : loads) {
     series.equilibria.push_back(loaded_equilibrium(rig, load, options, start));

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Static equilibrium of a supported tire (tire/tire_system.hpp): F(q, 0, 0) = 0 for the
+/// Static equilibrium of a supported tire (tire/tire_system.hpp, or any StaticSystem such as
+/// the rig's wheel on its hub coupling): F(q, 0, 0) = 0 for the
 /// system's coordinates, with its rim support (a vertical load on a hub free only in height)
 /// and its road contact, solved by KINSOL or Ipopt (solve/). At rest on a fixed ground no
 /// bristle has a sliding velocity and, within one solve, every bristle keeps the anchors of the last
@@ -9,6 +10,7 @@
 /// off (33.3.13) is the same solve with the law's friction disabled.
 
 #include <cmath>
+#include <concepts>
 #include <string>
 #include <utility>
 
@@ -21,11 +23,24 @@
 
 namespace fetire::tire {
 
-/// A tire system at rest as a solve::SquareSystem (F(q, 0, 0), dF/dq).
-template <element::ElementFormulation E, typename Law>
+/// What static_equilibrium() needs of a system: a SecondOrderSystem (evaluate, residual,
+/// jacobian_q, size) that says which coordinates are angles and on which ground it stands
+/// (tire::TireSystem, rig::HubCoupledSystem, rig::RigSystem).
+template <typename S>
+concept StaticSystem = requires(S& s, const S& c, double t, const VectorX& q, Eigen::Index k) {
+  { c.size() } -> std::convertible_to<Eigen::Index>;
+  s.evaluate(t, q, q, q, true);
+  { c.residual() } -> std::convertible_to<const VectorX&>;
+  c.jacobian_q();
+  { c.coordinate_is_angle(k) } -> std::convertible_to<bool>;
+  { c.ground() } -> std::convertible_to<const road::Ground*>;
+};
+
+/// A system at rest as a solve::SquareSystem (F(q, 0, 0), dF/dq).
+template <StaticSystem System>
 class StaticTireSystem {
 public:
-  StaticTireSystem(TireSystem<E, Law>& system, double time) : system_(system), time_(time), zero_(VectorX::Zero(system.size())) {}
+  StaticTireSystem(System& system, double time) : system_(system), time_(time), zero_(VectorX::Zero(system.size())) {}
   Eigen::Index size() const { return system_.size(); }
   void residual(const VectorX& q, VectorX& r) {
     system_.evaluate(time_, q, zero_, zero_, false);
@@ -37,7 +52,7 @@ public:
   }
 
 private:
-  TireSystem<E, Law>& system_;
+  System& system_;
   double time_;
   VectorX zero_;
 };
@@ -62,8 +77,8 @@ struct StaticEquilibriumResult {
 /// The contact state is not advanced: call system.accept_step(time, q, 0) to take the
 /// result as a state (anchors, contact outputs).
 /// \throws solve::NonlinearSolveError when the solve does not converge
-template <element::ElementFormulation E, typename Law>
-StaticEquilibriumResult static_equilibrium(TireSystem<E, Law>& system, const VectorX& start, double time = 0.0,
+template <StaticSystem System>
+StaticEquilibriumResult static_equilibrium(System& system, const VectorX& start, double time = 0.0,
                                            const StaticEquilibriumOptions& options = {}) {
   require_argument(start.size() == system.size(), "static_equilibrium: start size", start.size(),
                    std::to_string(system.size()) + " system coordinates");
@@ -72,7 +87,7 @@ StaticEquilibriumResult static_equilibrium(TireSystem<E, Law>& system, const Vec
   require_argument(system.ground() == nullptr || system.ground()->velocity.norm() == 0.0,
                    "static_equilibrium: ground velocity [m/s]",
                    system.ground() ? system.ground()->velocity.norm() : 0.0, "0 (a tire at rest on a fixed ground)");
-  StaticTireSystem<E, Law> square(system, time);
+  StaticTireSystem<System> square(system, time);
   solve::NonlinearSolveOptions solve_options;
   solve_options.residual_tolerance = options.residual_tolerance;
   solve_options.max_iterations = options.max_iterations;
