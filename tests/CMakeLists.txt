@@ -76,4 +76,24 @@ if(TARGET fetire_cli AND Python3_Interpreter_FOUND)
                        PROPERTIES TIMEOUT 300)
   set_tests_properties("tools: fetire rig refuses bad loads, slips, ParaView requests, a missing tire and a bad resume"
                        PROPERTIES TIMEOUT 180)
+
+  # fetire massless on hand-written TMEasy and tabular model files: forces against the
+  # published formulas computed in Python, bad options refused with exit status 1 (1 s each).
+  set(check_massless ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_massless.py)
+  add_test(NAME "tools: fetire massless prints TMEasy and tabular forces that match the published formulas"
+           COMMAND ${check_massless} run $<TARGET_FILE:fetire_cli>)
+  add_test(NAME "tools: fetire massless refuses a bad load, slip angle, camber and model file"
+           COMMAND ${check_massless} bad-options $<TARGET_FILE:fetire_cli>)
+
+  # fetire fit on the bundled rig result (3 loads; about 5 s): the tabular file returns the rig's
+  # points, the TMEasy file its reported residuals, Kz is the secant at the rated load, the plots;
+  # a fit stopped by --max-iterations exits 2 with its files; bad options exit 1.
+  set(check_fit ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_fit.py)
+  set(fit_rig ${PROJECT_SOURCE_DIR}/data/rig-results/195_70R15.json)
+  add_test(NAME "tools: fetire fit writes the tabular and TMEasy model files, the report, the curves and the plots"
+           COMMAND ${check_fit} run $<TARGET_FILE:fetire_cli> ${fit_rig} ${CMAKE_CURRENT_BINARY_DIR}/output/fit_cli)
+  add_test(NAME "tools: fetire fit refuses a rated load outside the tested loads, a bad nMz, a rig file without curves and a missing file"
+           COMMAND ${check_fit} bad-options $<TARGET_FILE:fetire_cli> ${fit_rig})
+  set_tests_properties("tools: fetire fit writes the tabular and TMEasy model files, the report, the curves and the plots"
+                       PROPERTIES TIMEOUT 120)
 endif()

@@ -69,6 +69,15 @@ struct RigCommand {
   /// longitudinal, turn (e.g. "3:lateral"); empty: none.
   std::string paraview;
   int paraview_every = 10;            ///< every this many accepted steps
+  /// The bushing between hub and rim (33.3.1.3, rig::HubCoupling, whose defaults these are):
+  /// off, the rim is the hub. Vectors along (about) the hub's x, y, z.
+  bool hub_coupling = false;
+  double hub_mass = 1.0;                                  ///< kg
+  std::vector<double> hub_inertia{0.01, 0.01, 0.01};      ///< kg m^2
+  std::vector<double> hub_stiffness{1e7, 1e7, 1e7};       ///< N/m
+  std::vector<double> hub_damping{1e3, 1e3, 1e3};         ///< N s/m
+  std::vector<double> hub_rotational_stiffness{1e6, 1e6, 1e6};  ///< N m/rad
+  std::vector<double> hub_rotational_damping{1e2, 1e2, 1e2};    ///< N m s/rad
 };
 
 /// Runs the series, rewriting OUT/rig.json after every finished load, then writes the CSVs
@@ -78,5 +87,51 @@ struct RigCommand {
 /// the finished loads and --resume goes on)
 /// \throws fetire::Error for bad options or files (main turns it into exit status 1)
 int run_rig(const RigCommand& command);
+
+/// `fetire massless`: the steady-state forces of a massless model file (TMEasy or tabular,
+/// docs/file-formats.md "Massless model files") at one load and slip (33.3.15).
+struct MasslessCommand {
+  std::string model_file;
+  /// Fz, N; NaN when not given: run_massless refuses it naming --load, so that a missing load
+  /// exits 1 like every other bad option (CLI11's required() would exit with its own status).
+  double load = std::numeric_limits<double>::quiet_NaN();
+  double sx = 0.0;          ///< longitudinal slip s_x, fraction (> 0 driving)
+  double alpha_deg = 0.0;   ///< slip angle, deg; the model's s_y = tan(alpha)
+  double camber_deg = 0.0;  ///< camber, deg; the models have none: only 0 is accepted
+};
+
+/// Reads the model file and prints {"Fx_N": .., "Fy_N": .., "Mz_Nm": ..} as one line of JSON
+/// to stdout.
+/// \return 0
+/// \throws fetire::Error for bad options (naming the option) or a bad file (naming the file and
+///         the key); main turns it into exit status 1
+int run_massless(const MasslessCommand& command);
+
+/// `fetire fit`: the massless models of a rig result (33.3.15.2): TMEasy fitted by least squares
+/// (massless/tmeasy_fit.hpp) and the tabular model, written as massless model files with the
+/// report of the fit, the curves of both models and their plots (Figures 33.126-33.128).
+struct FitCommand {
+  std::string rig_file;  ///< a rig result (`rig.json` of `fetire rig`)
+  /// F_N, N; NaN when not given: run_fit refuses it naming --rated-load, so that a missing rated
+  /// load exits 1 like every other bad option (as --load of `fetire massless`).
+  double rated_load = std::numeric_limits<double>::quiet_NaN();
+  int nMz = 2;                  ///< trail law: 1 Rill's, 2 the specification's (its default)
+  double sG_x = 0.0;            ///< slip normalisation s^_x; sG_x = sG_y = 0: Rill's automatic (T4)
+  double sG_y = 0.0;            ///< slip normalisation s^_y
+  double weight_Mz = 1.0;       ///< weight of the Mz curves in the fit's objective (F1)
+  double vertical_damping = 0.0;  ///< Dz of both files, N s/m: the rig does not measure it
+  int max_iterations = 500;     ///< Ipopt's max_iter (TMeasyFitOptions::max_iterations)
+  std::string out_dir;          ///< empty: fit-<tire name>
+  bool plots = true;            ///< run tools/plot-fit.py for the PNGs
+};
+
+/// Fits TMEasy, builds the tabular model, writes OUT/tabular.json, OUT/tmeasy_nmz<N>.json,
+/// OUT/fit.json, OUT/fit_curves.csv and (if `plots`) the PNGs, and prints the residual per load
+/// and curve and the paths to stdout.
+/// \return 0; 2 when Ipopt did not converge (every file still written, the reason on stderr)
+/// \throws fetire::Error for bad options (naming the option) or a bad rig file (naming the file
+///         and the key), a rated load outside the tested loads (the fit's message); main turns
+///         it into exit status 1
+int run_fit(const FitCommand& command);
 
 } // namespace fetire::cli

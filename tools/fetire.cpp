@@ -23,8 +23,21 @@
 //                                          Ctrl-C keeps the finished loads, --resume goes on), CSV
 //                                          tables and PNG plots (tools/fetire_rig.cpp,
 //                                          docs/file-formats.md, "Rig result")
+//   fetire massless <model.json> --load N [--sx S --alpha-deg A --camber-deg 0]
+//                                          a massless model file's (TMEasy or tabular) steady-state
+//                                          Fx, Fy, Mz at Fz = N, s_x = S (fraction), s_y = tan(A)
+//                                          as one line of JSON (tools/fetire_massless.cpp,
+//                                          docs/file-formats.md, "Massless model files")
+//   fetire fit <rig.json> --rated-load N [--nmz 1|2 --sgx SX --sgy SY --weight-mz W
+//              --vertical-damping DZ --max-iterations N] [--out DIR] [--no-plots]
+//                                          the massless models of a rig result (33.3.15.2): TMEasy
+//                                          fitted by least squares and the tabular model as model
+//                                          files, the fit's report and residuals, the curves and
+//                                          PNG plots against the rig's points (Figures
+//                                          33.126-33.128; tools/fetire_fit.cpp,
+//                                          docs/file-formats.md, "Fit output")
 //
-// Later subcommands (modes, fit, ...) join this one program.
+// Later subcommands (modes, ...) join this one program.
 
 #include <CLI/CLI.hpp>
 
@@ -34,6 +47,7 @@
 #include <iomanip>
 #include <iostream>
 #include <string>
+#include <type_traits>
 
 #include "fetire/element/corotational.hpp"
 #include "fetire/element/craig_bampton.hpp"
@@ -267,6 +281,67 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rig->add_flag("--resume", rig_command.resume, "go on from DIR/rig.json of an interrupted run with the same tire "
                                                 "and settings");
+  rig->add_flag("--hub-coupling", rig_command.hub_coupling,
+                "couple the rim to the hub through a 6-DOF bushing (33.3.1.3); R0, the deflection and the "
+                "stiffnesses are then measured at the hub (tire and bushing in series). Any --hub-* option turns "
+                "it on");
+  const auto hub_option = [&](const char* name, auto& value, const char* what) {
+    CLI::Option* option = rig->add_option(name, value, what)->capture_default_str()->each(
+        [&](const std::string&) { rig_command.hub_coupling = true; });
+    if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, double>) option->delimiter(',');
+  };
+  hub_option("--hub-mass", rig_command.hub_mass, "hub coupling: mass of the hub body, kg");
+  hub_option("--hub-inertia", rig_command.hub_inertia, "hub coupling: principal moments of inertia of the hub, X,Y,Z, "
+                                                       "kg m^2");
+  hub_option("--hub-stiffness", rig_command.hub_stiffness, "hub coupling: bushing stiffness along the hub's axes, "
+                                                           "X,Y,Z, N/m");
+  hub_option("--hub-damping", rig_command.hub_damping, "hub coupling: bushing damping along the hub's axes, X,Y,Z, "
+                                                       "N s/m");
+  hub_option("--hub-rotational-stiffness", rig_command.hub_rotational_stiffness,
+             "hub coupling: bushing stiffness about the hub's axes, X,Y,Z, N m/rad");
+  hub_option("--hub-rotational-damping", rig_command.hub_rotational_damping,
+             "hub coupling: bushing damping about the hub's axes, X,Y,Z, N m s/rad");
+
+  // The model file is not checked with CLI::ExistingFile and --load is not required() by CLI11:
+  // read_massless_model and run_massless name what is wrong, and bad input exits 1.
+  fetire::cli::MasslessCommand massless_command;
+  auto* massless = app.add_subcommand("massless", "Steady-state Fx, Fy, Mz of a massless model file (TMEasy or "
+                                                  "tabular) at one load and slip, as one line of JSON");
+  massless->add_option("model", massless_command.model_file, "massless model file (JSON)")->required();
+  massless->add_option("--load", massless_command.load, "vertical load Fz, N (required)");
+  massless->add_option("--sx", massless_command.sx, "longitudinal slip s_x, a fraction (0.1 is 10 %), > 0 driving")
+      ->capture_default_str();
+  massless->add_option("--alpha-deg", massless_command.alpha_deg, "slip angle alpha, deg (s_y = tan(alpha))")
+      ->capture_default_str();
+  massless->add_option("--camber-deg", massless_command.camber_deg, "camber, deg: the models have none, only 0 "
+                                                                    "is accepted")
+      ->capture_default_str();
+
+  // The rig file is not checked with CLI::ExistingFile and --rated-load is not required() by
+  // CLI11: read_rig_curves and run_fit name what is wrong, and bad input exits 1.
+  fetire::cli::FitCommand fit_command;
+  auto* fit = app.add_subcommand("fit", "The massless models of a rig result (33.3.15.2): TMEasy fitted by least "
+                                        "squares and the tabular model as model files, the fit's report, the curves "
+                                        "and plots against the rig's points (in --out DIR)");
+  fit->add_option("rig", fit_command.rig_file, "rig result file (rig.json of fetire rig)")->required();
+  fit->add_option("--rated-load", fit_command.rated_load, "rated load F_N, N, inside the tested loads (required)");
+  fit->add_option("--nmz", fit_command.nMz, "TMEasy's trail law: 1 Rill's, 2 the specification's modification")
+      ->capture_default_str();
+  fit->add_option("--sgx", fit_command.sG_x, "slip normalisation sG_x of the generalized slip (0 with --sgy 0: "
+                                             "Rill's automatic factors)")
+      ->capture_default_str();
+  fit->add_option("--sgy", fit_command.sG_y, "slip normalisation sG_y")->capture_default_str();
+  fit->add_option("--weight-mz", fit_command.weight_Mz, "weight of the Mz curves in the fit's objective")
+      ->capture_default_str();
+  fit->add_option("--vertical-damping", fit_command.vertical_damping, "vertical damping Dz of both model files, "
+                                                                      "N s/m (the rig does not measure it)")
+      ->capture_default_str();
+  fit->add_option("--max-iterations", fit_command.max_iterations, "Ipopt's iteration limit; a fit that reaches "
+                                                                  "it is reported (exit status 2), not accepted")
+      ->capture_default_str();
+  fit->add_option("--out", fit_command.out_dir, "directory of the model files, fit.json, fit_curves.csv and the "
+                                                "PNGs (default: fit-<tire name>)");
+  fit->add_flag_callback("--no-plots", [&] { fit_command.plots = false; }, "do not run tools/plot-fit.py for the PNGs");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -274,6 +349,8 @@ int main(int argc, char** argv) {
     if (shell->parsed()) return run_shell(problem_file, out_file);
     if (bounce->parsed()) return fetire::cli::run_bounce(bounce_command);
     if (rig->parsed()) return fetire::cli::run_rig(rig_command);
+    if (massless->parsed()) return fetire::cli::run_massless(massless_command);
+    if (fit->parsed()) return fetire::cli::run_fit(fit_command);
   } catch (const fetire::Error& e) {
     std::cerr << "fetire: " << e.what() << '\n';
     return 1;

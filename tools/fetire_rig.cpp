@@ -24,6 +24,7 @@
 #include <iomanip>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -101,8 +102,44 @@ rig::SeriesOptions series_options(const RigCommand& c) {
   return o;
 }
 
-/// RigCommand's defaults (commands.hpp, free of fetire headers) are SeriesOptions' own.
+/// The hub coupling of the command (--hub-coupling and --hub-*), or none.
+std::optional<rig::HubCoupling> hub_coupling(const RigCommand& c) {
+  if (!c.hub_coupling) return std::nullopt;
+  const auto triple = [](const std::vector<double>& v, const char* flag) {
+    require_argument(v.size() == 3, flag, static_cast<double>(v.size()), "three values X,Y,Z (comma separated)");
+    return Vector3(v[0], v[1], v[2]);
+  };
+  rig::HubCoupling coupling;
+  coupling.hub_mass = c.hub_mass;
+  coupling.hub_inertia = triple(c.hub_inertia, "--hub-inertia [values]");
+  coupling.translational_stiffness = triple(c.hub_stiffness, "--hub-stiffness [values]");
+  coupling.translational_damping = triple(c.hub_damping, "--hub-damping [values]");
+  coupling.rotational_stiffness = triple(c.hub_rotational_stiffness, "--hub-rotational-stiffness [values]");
+  coupling.rotational_damping = triple(c.hub_rotational_damping, "--hub-rotational-damping [values]");
+  const auto check = [](const Vector3& v, const char* flag, bool zero_allowed) {
+    for (int i = 0; i < 3; ++i)
+      require_argument(std::isfinite(v[i]) && (zero_allowed ? v[i] >= 0.0 : v[i] > 0.0), flag, v[i],
+                       zero_allowed ? ">= 0" : "> 0");
+  };
+  require_argument(std::isfinite(c.hub_mass) && c.hub_mass > 0.0, "--hub-mass [kg]", c.hub_mass, "> 0");
+  check(coupling.hub_inertia, "--hub-inertia [kg m^2]", false);
+  check(coupling.translational_stiffness, "--hub-stiffness [N/m]", false);
+  check(coupling.translational_damping, "--hub-damping [N s/m]", true);
+  check(coupling.rotational_stiffness, "--hub-rotational-stiffness [N m/rad]", false);
+  check(coupling.rotational_damping, "--hub-rotational-damping [N m s/rad]", true);
+  return coupling;
+}
+
+/// RigCommand's defaults (commands.hpp, free of fetire headers) are SeriesOptions' own, and
+/// its hub coupling's are rig::HubCoupling's.
 [[maybe_unused]] bool defaults_agree() {
+  RigCommand with_coupling;
+  with_coupling.hub_coupling = true;
+  const rig::HubCoupling c = *hub_coupling(with_coupling), d{};
+  if (c.hub_mass != d.hub_mass || c.hub_inertia != d.hub_inertia || c.translational_stiffness != d.translational_stiffness ||
+      c.translational_damping != d.translational_damping || c.rotational_stiffness != d.rotational_stiffness ||
+      c.rotational_damping != d.rotational_damping)
+    return false;
   const rig::SeriesOptions a = series_options(RigCommand{}), b{};
   const auto same_program = [](const rig::SlipProgram& x, const rig::SlipProgram& y) {
     return x.max == y.max && x.step == y.step && x.transition_time == y.transition_time &&
@@ -159,7 +196,7 @@ void check_command(const RigCommand& c) {
 /// The first setting in which a resumed file differs from the command, as a sentence; empty
 /// when they agree.
 std::string first_difference(const io::RigResultInfo& file, const rig::SeriesOptions& now, std::size_t segments,
-                             std::size_t sections) {
+                             std::size_t sections, const std::optional<rig::HubCoupling>& coupling) {
   const rig::SeriesOptions& was = file.settings;
   std::ostringstream out;
   out.precision(10);
@@ -174,6 +211,23 @@ std::string first_difference(const io::RigResultInfo& file, const rig::SeriesOpt
   }
   for (std::size_t i = 0; i < now.loads.size(); ++i)
     if (differ("--loads", was.loads[i], now.loads[i], 1e-3, " kN")) return out.str();
+  if (file.hub_coupling.has_value() != coupling.has_value()) {
+    out << "--hub-coupling: rig.json was computed " << (file.hub_coupling ? "with" : "without")
+        << " a hub coupling, this command " << (coupling ? "has one" : "has none");
+    return out.str();
+  }
+  if (coupling) {
+    const rig::HubCoupling& a = *file.hub_coupling;
+    const rig::HubCoupling& b = *coupling;
+    if (differ("--hub-mass", a.hub_mass, b.hub_mass, 1.0, " kg")) return out.str();
+    for (int i = 0; i < 3; ++i)
+      if (differ("--hub-inertia", a.hub_inertia[i], b.hub_inertia[i], 1.0, " kg m^2") ||
+          differ("--hub-stiffness", a.translational_stiffness[i], b.translational_stiffness[i], 1.0, " N/m") ||
+          differ("--hub-damping", a.translational_damping[i], b.translational_damping[i], 1.0, " N s/m") ||
+          differ("--hub-rotational-stiffness", a.rotational_stiffness[i], b.rotational_stiffness[i], 1.0, " N m/rad") ||
+          differ("--hub-rotational-damping", a.rotational_damping[i], b.rotational_damping[i], 1.0, " N m s/rad"))
+        return out.str();
+  }
   if (differ("--n-s", static_cast<double>(file.segments), static_cast<double>(segments), 1.0, "") ||
       differ("--n-alpha", static_cast<double>(file.sections), static_cast<double>(sections), 1.0, "") ||
       differ("--speed", was.speed, now.speed, 1.0, " m/s") ||
@@ -339,6 +393,7 @@ int run_rig(const RigCommand& command) {
   check_command(command);
   const TireDescription tire = io::read_tire_file(command.tire_file);
   const rig::SeriesOptions options = series_options(command);
+  const std::optional<rig::HubCoupling> coupling = hub_coupling(command);
   options.validate(0.0);  // all but the loads against the tire's weight, before the model is built
   const ParaviewRequest paraview = parse_paraview(command.paraview, options.loads);
 
@@ -354,6 +409,7 @@ int run_rig(const RigCommand& command) {
   info.segments = segments;
   info.sections = sections;
   info.settings = options;
+  info.hub_coupling = coupling;
   rig::SeriesResult series;
   double earlier_wall_time = 0.0;
   if (command.resume) {
@@ -369,7 +425,7 @@ int run_rig(const RigCommand& command) {
     if (file_name != name_now || file.info.tire != tire.name)
       throw ArgumentError("--resume: " + json_file + " is of tire file '" + file.info.tire_file + "' (" +
                           file.info.tire + "), this command's is '" + command.tire_file + "' (" + tire.name + ")");
-    const std::string difference = first_difference(file.info, options, segments, sections);
+    const std::string difference = first_difference(file.info, options, segments, sections, coupling);
     if (!difference.empty())
       throw ArgumentError("--resume: " + json_file + " was computed with other settings: " + difference +
                           " (resume with the same options, or start afresh without --resume)");
@@ -386,7 +442,8 @@ int run_rig(const RigCommand& command) {
 
   std::cerr << "fetire rig: building " << tire.name << " (n_s = " << segments << ", n_alpha = " << sections
             << ") and its inflated equilibrium\n";
-  rig::RigTire<Element> rig_tire(tire, rig::RigTireOptions{command.segments, command.sections, command.threads});
+  rig::RigTire<Element> rig_tire(tire,
+                                 rig::RigTireOptions{command.segments, command.sections, command.threads, false, coupling});
   options.validate(rig_tire.tire_weight());
   info.coordinates = static_cast<long long>(rig_tire.model().coordinate_count());
 

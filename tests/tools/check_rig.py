@@ -15,12 +15,14 @@ docs/file-formats.md, "Rig result (`fetire rig --out DIR`)".
         .vtu files with increasing times.
     check_rig.py resume FETIRE TIRE DIR    the quick series stopped by SIGINT once the first
         load is in rig.json: exit 2, completed false, one load, stderr pointing to --resume;
-        --resume with another --speed is refused (exit 1, naming --speed); --resume goes on:
+        --resume with another --speed or with a hub coupling is refused (exit 1, naming
+        --speed, --hub-coupling); --resume goes on:
         exit 0, two loads, completed; every number of its rig.json (but wall_time_s) equals
         that of a fresh uninterrupted run into DIR-fresh to a relative 1e-9.
     check_rig.py bad-options FETIRE TIRE   descending loads, a 100 % slip, a --paraview load
-        that is not a load, an unknown --paraview test, a missing tire file and --resume
-        into an empty directory each exit 1 with a message naming what was wrong.
+        that is not a load, an unknown --paraview test, a hub stiffness of two values, a
+        negative hub damping, a missing tire file and --resume into an empty directory each
+        exit 1 with a message naming what was wrong.
 """
 import csv
 import json
@@ -332,6 +334,10 @@ def resume(fetire, tire, directory):
     p = rig(fetire, tire, directory, ["--resume", "--speed", "5"])
     check(p.returncode == 1 and "--speed" in p.stderr,
           f"--resume with another --speed: exit 1 (got {p.returncode}) naming --speed ({p.stderr.strip()!r})")
+    p = rig(fetire, tire, directory, ["--resume", "--hub-stiffness", "2e5,2e5,2e5"])
+    check(p.returncode == 1 and "--hub-coupling" in p.stderr,
+          f"--resume with a hub coupling the run had not: exit 1 (got {p.returncode}) naming --hub-coupling "
+          f"({p.stderr.strip()!r})")
     with open(json_file, "rb") as f:
         check(f.read() == before, "the refused --resume left rig.json as it was")
 
@@ -360,7 +366,9 @@ def bad_options(fetire, tire):
         cases = [(["--loads", "3,2"], ["--loads"]),
                  (["--sx-max", "100"], ["--sx-max"]),
                  (["--paraview", "7:lateral"], ["--paraview", "7 kN is not one of the --loads"]),
-                 (["--paraview", "3:sideways"], ["--paraview", "sideways"])]
+                 (["--paraview", "3:sideways"], ["--paraview", "sideways"]),
+                 (["--hub-stiffness", "1e6,2e6"], ["--hub-stiffness", "three values"]),
+                 (["--hub-coupling", "--hub-rotational-damping", "1,-1,1"], ["--hub-rotational-damping", ">= 0"])]
         for k, (extra, needles) in enumerate(cases):
             p = rig(fetire, tire, os.path.join(scratch, f"case{k}"), extra + ["--no-plots"])
             check(p.returncode == 1 and all(n in p.stderr for n in needles),
