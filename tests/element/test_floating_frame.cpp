@@ -63,6 +63,41 @@ TEMPLATE_TEST_CASE("a large rigid rotation and translation of a deformed element
   }
 }
 
+TEMPLATE_TEST_CASE("the frame solve restarts from the nodes' geometry when its warm start is radians away",
+                   "[element][fast]", CraigBamptonTrapezoid, CorotationalTrapezoid) {
+  // The rig's case: the element data keep the frame of the last evaluation, and the state has
+  // jumped by a rigid turn of 3 rad. From there the warm-started Newton needs about 10
+  // iterations; with the limit at 6 it fails, the restart from the geometric estimate (Kabsch,
+  // within 0.05 rad) converges in fewer, and the result is the rigidly rotated one.
+  auto model = test::sample_model(test::trapezoid_nodes());
+  model.max_iterations = 6;
+  const Vector24 q = test::deformed(test::reference_coordinates(model), 5e-4, 0.03);
+  typename TestType::Data data(model);
+  TestType::evaluate(model, data, q, Vector24::Zero(), false);
+  const element::FloatingFrameData a = data;
+  REQUIRE(a.statistics.restarts == 0);
+  const Matrix3 Q = Eigen::AngleAxisd(3.0, Vector3(0.3, 1.0, -0.2).normalized()).toRotationMatrix();
+  const Vector24 moved = test::rigidly_moved(q, Q, Vector3(0.3, -1.0, 2.0));
+  TestType::evaluate(model, data, moved, Vector24::Zero(), false);
+  const element::FloatingFrameData& b = data;
+  INFO("restarts " << b.statistics.restarts << ", iterations " << b.statistics.last_iterations);
+  CHECK(b.statistics.restarts == 1);
+  CHECK(b.elastic_energy == Approx(a.elastic_energy).epsilon(1e-10));
+  CHECK((b.dq - a.dq).norm() < 1e-10 * a.dq.norm());
+  const double force_scale = a.force.norm();
+  for (int i = 0; i < 4; ++i) {
+    CHECK((Vector3(b.force.segment<3>(6 * i)) - Q * Vector3(a.force.segment<3>(6 * i))).norm() < 1e-9 * force_scale);
+    CHECK((moment_of(moved, b.force, i) - Q * moment_of(q, a.force, i)).norm() < 1e-9 * force_scale);
+  }
+  // The geometric estimate alone lies near the solved frame (a deformed element: not on it).
+  Vector3 origin;
+  Matrix3 orientation;
+  element::detail::geometric_frame_estimate(*model.reference, moved, origin, orientation);
+  const Eigen::AngleAxisd difference(Matrix3(orientation.transpose() * b.frame_orientation));
+  CHECK(difference.angle() < 0.05);
+  CHECK((origin - b.frame_origin).norm() < 0.05 * model.reference->size);
+}
+
 TEMPLATE_TEST_CASE("the element is in equilibrium: elastic forces have no resultant force or moment", "[element][fast]",
                    CraigBamptonTrapezoid, CorotationalTrapezoid) {
   const auto model = test::sample_model(test::distorted_nodes());

@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include "fetire/core/dual.hpp"
 
 #include "fetire/core/error.hpp"
@@ -113,6 +114,7 @@ struct FrameSolveStatistics {
   int last_iterations = 0;
   long long total_iterations = 0;
   long long evaluations = 0;
+  long long restarts = 0;  ///< solves that restarted from the geometric estimate (the warm start failed)
 };
 
 namespace detail {
@@ -637,9 +639,38 @@ struct FloatingFrameData {
 
 namespace detail {
 
+/// A geometric estimate of the frame at the coordinates q: the rotation that best carries
+/// the reference nodes (frame components, in the element plane) onto the nodes' current
+/// positions about their centroids (Kabsch: the SVD of the 3 x 3 covariance, its sign fixed so
+/// that it is a rotation), and the origin that puts the reference centroid on the current
+/// one. Independent of any earlier solve: the frame Newton restarts from it when its warm start
+/// is too far from the solution to converge (after a rolling test has turned the wheel by
+/// radians, say).
+inline void geometric_frame_estimate(const ElementReference& reference, const Vector24& q, Vector3& origin,
+                                     Matrix3& orientation) {
+  std::array<Vector3, 4> local, current;
+  Vector3 local_centroid = Vector3::Zero(), centroid = Vector3::Zero();
+  for (int i = 0; i < 4; ++i) {
+    local[i] = Vector3(reference.local_nodes[i].x(), reference.local_nodes[i].y(), 0.0);
+    current[i] = q.segment<3>(6 * i);
+    local_centroid += 0.25 * local[i];
+    centroid += 0.25 * current[i];
+  }
+  Matrix3 covariance = Matrix3::Zero();
+  for (int i = 0; i < 4; ++i) covariance += (current[i] - centroid) * (local[i] - local_centroid).transpose();
+  const Eigen::JacobiSVD<Matrix3> svd(covariance, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Matrix3 sign = Matrix3::Identity();
+  sign(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+  orientation = svd.matrixU() * sign * svd.matrixV().transpose();
+  origin = centroid - orientation * local_centroid;
+}
+
 /// Newton for the frame: W d(q, r_f, A_0f) = 0, warm-started from data; the increment of the
 /// origin is measured against tolerance x element size, that of the rotation against tolerance.
+/// When the warm start does not converge (or meets a singular Newton matrix), Newton starts
+/// once more from geometric_frame_estimate (counted in data.statistics.restarts).
 /// Leaves the converged frame in data.frame_origin and data.frame_orientation.
+/// \throws NumericalError when neither start converges
 inline void solve_frame(const ElementReference& reference, const ElementPlacement& placement,
                         const Eigen::Matrix<double, 6, 24>& frame_weights, const Vector24& q, double tolerance,
                         int max_iterations, FloatingFrameData& data) {
@@ -650,33 +681,42 @@ inline void solve_frame(const ElementReference& reference, const ElementPlacemen
     node_rotation[i] = rotation_312(Vector3(q.segment<3>(6 * i + 3))) * placement.node_offset[i].transpose();
   Vector24 d;
   Eigen::Matrix<double, 24, 6> dd_dx = Eigen::Matrix<double, 24, 6>::Zero();
-  for (int iteration = 1; iteration <= max_iterations; ++iteration) {
-    const Matrix3 A_f0 = data.frame_orientation.transpose();
-    for (int i = 0; i < 4; ++i) {
-      const Vector3 position = A_f0 * (Vector3(q.segment<3>(6 * i)) - data.frame_origin);
-      const Vector3 theta = small_rotation_angles(Matrix3(A_f0 * node_rotation[i]));
-      d.segment<3>(6 * i) = position - Vector3(reference.local_nodes[i].x(), reference.local_nodes[i].y(), 0.0);
-      d.segment<3>(6 * i + 3) = theta;
-      dd_dx.block<3, 3>(6 * i, 0) = -A_f0;
-      dd_dx.block<3, 3>(6 * i, 3) = skew(position);
-      dd_dx.block<3, 3>(6 * i + 3, 3) = -angular_velocity_matrix_fixed_inverse(theta);
+  // Newton from the frame in data: its iterations on convergence, 0 when it does not converge.
+  const auto newton = [&]() -> int {
+    for (int iteration = 1; iteration <= max_iterations; ++iteration) {
+      const Matrix3 A_f0 = data.frame_orientation.transpose();
+      for (int i = 0; i < 4; ++i) {
+        const Vector3 position = A_f0 * (Vector3(q.segment<3>(6 * i)) - data.frame_origin);
+        const Vector3 theta = small_rotation_angles(Matrix3(A_f0 * node_rotation[i]));
+        d.segment<3>(6 * i) = position - Vector3(reference.local_nodes[i].x(), reference.local_nodes[i].y(), 0.0);
+        d.segment<3>(6 * i + 3) = theta;
+        dd_dx.block<3, 3>(6 * i, 0) = -A_f0;
+        dd_dx.block<3, 3>(6 * i, 3) = skew(position);
+        dd_dx.block<3, 3>(6 * i + 3, 3) = -angular_velocity_matrix_fixed_inverse(theta);
+      }
+      const Eigen::Matrix<double, 6, 6> jacobian = frame_weights * dd_dx;
+      const Eigen::Matrix<double, 6, 1> step = -jacobian.partialPivLu().solve(frame_weights * d);
+      if (!step.allFinite()) return 0;  // singular Newton matrix
+      data.frame_origin += step.head<3>();
+      data.frame_orientation = data.frame_orientation * rotation_312(Vector3(step.tail<3>()));
+      if (step.head<3>().norm() <= tolerance * reference.size && step.tail<3>().norm() <= tolerance) return iteration;
     }
-    const Eigen::Matrix<double, 6, 6> jacobian = frame_weights * dd_dx;
-    const Eigen::Matrix<double, 6, 1> step = -jacobian.partialPivLu().solve(frame_weights * d);
-    if (!step.allFinite())
-      throw NumericalError("floating-frame element: the frame Newton matrix is singular (element distorted beyond use?)");
-    data.frame_origin += step.head<3>();
-    data.frame_orientation = data.frame_orientation * rotation_312(Vector3(step.tail<3>()));
-    if (step.head<3>().norm() <= tolerance * reference.size && step.tail<3>().norm() <= tolerance) {
-      data.statistics.last_iterations = iteration;
-      data.statistics.total_iterations += iteration;
-      ++data.statistics.evaluations;
-      return;
-    }
+    return 0;
+  };
+  int iterations = newton();
+  if (iterations == 0) {
+    ++data.statistics.restarts;
+    geometric_frame_estimate(reference, q, data.frame_origin, data.frame_orientation);
+    iterations = newton();
   }
-  throw NumericalError("floating-frame element: the frame solve (33.2) did not converge in " +
-                       std::to_string(max_iterations) + " Newton iterations to the error tolerance " +
-                       std::to_string(tolerance));
+  if (iterations == 0)
+    throw NumericalError("floating-frame element: the frame solve (33.2) did not converge in " +
+                         std::to_string(max_iterations) + " Newton iterations to the error tolerance " +
+                         std::to_string(tolerance) + ", neither from the last frame nor from the nodes' geometry " +
+                         "(element distorted beyond use?)");
+  data.statistics.last_iterations = iterations;
+  data.statistics.total_iterations += iterations;
+  ++data.statistics.evaluations;
 }
 
 /// One evaluation of a floating-frame element with frame conditions W d = 0: the frame
