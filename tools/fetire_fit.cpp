@@ -8,7 +8,6 @@
 #include "commands.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -31,6 +30,7 @@
 #include "fetire/massless/tmeasy.hpp"
 #include "fetire/massless/tmeasy_fit.hpp"
 
+#include "output_directory.hpp"
 #include "plot_script.hpp"
 
 namespace fetire::cli {
@@ -39,19 +39,6 @@ namespace {
 /// Points per curve of the models in fit_curves.csv: fine enough that the plotted lines show
 /// the interpolants' and TMEasy's shape between the rig's levels (2 % and 2 deg apart).
 constexpr std::size_t curve_grid_points = 121;
-
-/// `fit-<tire name>` with every character other than letters, digits, '.', '-' and '_' as '_'
-/// (runs of them as one), as `fetire rig` names rig-<tire name>.
-std::string default_directory(const std::string& tire_name) {
-  std::string out = "fit-";
-  for (const char ch : tire_name) {
-    const bool kept = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '_';
-    if (kept) out += ch;
-    else if (out.back() != '_') out += '_';
-  }
-  while (out.size() > 4 && out.back() == '_') out.pop_back();
-  return out;
-}
 
 /// The value at `load` of a per-load column, linear between the rig's loads (ascending);
 /// `load` lies inside them (the fit has refused a rated load outside).
@@ -263,7 +250,7 @@ int run_fit(const FitCommand& c) {
   //    tabular model" (33.3.15.2); here it sets the secant stiffness.
   const VerticalFromRig vertical = vertical_from_rig(rig, c.rig_file, c.rated_load, c.vertical_damping);
 
-  const std::filesystem::path directory = c.out_dir.empty() ? default_directory(rig.tire) : c.out_dir;
+  const std::filesystem::path directory = c.out_dir.empty() ? default_directory("fit", rig.tire) : c.out_dir;
   std::error_code made;
   std::filesystem::create_directories(directory, made);
   if (made)

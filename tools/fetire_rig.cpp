@@ -7,6 +7,7 @@
 // the series' `finished` loads.
 
 #include "commands.hpp"
+#include "output_directory.hpp"
 #include "plot_script.hpp"
 
 #include <signal.h>
@@ -14,7 +15,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cassert>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -263,19 +263,6 @@ std::string first_difference(const io::RigResultInfo& file, const rig::SeriesOpt
   return "";
 }
 
-/// `rig-<tire name>` with every character other than letters, digits, '.', '-' and '_' as '_'
-/// (runs of them as one).
-std::string default_directory(const std::string& tire_name) {
-  std::string out = "rig-";
-  for (const char ch : tire_name) {
-    const bool kept = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '_';
-    if (kept) out += ch;
-    else if (out.back() != '_') out += '_';
-  }
-  while (out.size() > 4 && out.back() == '_') out.pop_back();
-  return out;
-}
-
 // ---- output -----------------------------------------------------------------------------------
 
 /// Writes `document` to `file` through a temporary beside it and a rename, so that a reader
@@ -397,7 +384,7 @@ int run_rig(const RigCommand& command) {
   options.validate(0.0);  // all but the loads against the tire's weight, before the model is built
   const ParaviewRequest paraview = parse_paraview(command.paraview, options.loads);
 
-  const std::filesystem::path directory = command.out_dir.empty() ? default_directory(tire.name) : command.out_dir;
+  const std::filesystem::path directory = command.out_dir.empty() ? default_directory("rig", tire.name) : command.out_dir;
   const std::string json_file = (directory / "rig.json").string();
   const std::size_t segments = command.segments > 0 ? command.segments : tire.mesh.segments;
   const std::size_t sections = command.sections > 0 ? command.sections : tire.mesh.sections;

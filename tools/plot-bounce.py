@@ -8,12 +8,9 @@ axis, as in the manual's Figure 33.76. Shaded spans are where the tire touches t
 Exit status: 0 written, 1 bad arguments or CSV, 2 matplotlib missing.
 """
 import csv
-import os
 import sys
 
-# Debian's python3-matplotlib (tools/install-deps.sh) belongs to the system interpreter; a
-# pyenv or virtualenv python3 earlier on PATH does not see it, so the script retries there.
-SYSTEM_PYTHON = "/usr/bin/python3"
+from plot_common import import_pyplot
 
 COLUMNS = ["time_s", "centre_height_m", "centre_velocity_m_per_s", "normal_force_N"]
 
@@ -51,14 +48,8 @@ def main(argv):
     if len(argv) not in (3, 4):
         sys.exit(__doc__)
     csv_path, png_path = argv[1], argv[2]
-    try:
-        import matplotlib
-        matplotlib.use("Agg")  # no display: files only
-        import matplotlib.pyplot as plt
-    except ImportError:
-        if os.path.exists(SYSTEM_PYTHON) and os.path.realpath(sys.executable) != os.path.realpath(SYSTEM_PYTHON):
-            os.execv(SYSTEM_PYTHON, [SYSTEM_PYTHON] + argv)
-        print("plot-bounce.py: matplotlib is missing (Debian: apt-get install python3-matplotlib)", file=sys.stderr)
+    plt = import_pyplot(argv)
+    if plt is None:
         return 2
     h = read_history(csv_path)
     t = h["time_s"]

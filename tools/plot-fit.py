@@ -19,9 +19,7 @@ import json
 import os
 import sys
 
-# Debian's python3-matplotlib (tools/install-deps.sh) belongs to the system interpreter; a
-# pyenv or virtualenv python3 earlier on PATH does not see it, so the script retries there.
-SYSTEM_PYTHON = "/usr/bin/python3"
+from plot_common import import_pyplot
 
 # (file, curve, x label, y label, title)
 PLOTS = [
@@ -78,14 +76,8 @@ def main(argv):
     if len(argv) != 2:
         sys.exit(__doc__)
     report_path = argv[1]
-    try:
-        import matplotlib
-        matplotlib.use("Agg")  # no display: files only
-        import matplotlib.pyplot as plt
-    except ImportError:
-        if os.path.exists(SYSTEM_PYTHON) and os.path.realpath(sys.executable) != os.path.realpath(SYSTEM_PYTHON):
-            os.execv(SYSTEM_PYTHON, [SYSTEM_PYTHON] + argv)
-        print("plot-fit.py: matplotlib is missing (Debian: apt-get install python3-matplotlib)", file=sys.stderr)
+    plt = import_pyplot(argv)
+    if plt is None:
         return 2
     report = read_report(report_path)
     directory = os.path.dirname(os.path.abspath(report_path))

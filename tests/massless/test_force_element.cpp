@@ -16,6 +16,7 @@
 #include "fetire/road/flat_road.hpp"
 
 #include "../support/require_argument_error.hpp"
+#include "massless_samples.hpp"
 
 using namespace fetire;
 using namespace fetire::massless;
@@ -24,21 +25,8 @@ namespace {
 
 constexpr double degree = std::numbers::pi / 180.0;
 
-// The parameters of tests/massless/test_tmeasy.cpp, with the specification's trail law.
-TMeasyParameters tmeasy() {
-  TMeasyParameters p;
-  p.rated_load = 3000.0;
-  p.nMz = 2;
-  p.rated.x = {120000.0, 0.1, 4000.0, 0.8, 3600.0};
-  p.rated.y = {60000.0, 0.2, 3800.0, 0.9, 3400.0};
-  p.rated.trail = {0.18, 0.2, 0.4};
-  p.rated.contact_length = 0.12;
-  p.doubled.x = {200000.0, 0.12, 7000.0, 0.9, 6200.0};
-  p.doubled.y = {100000.0, 0.25, 6800.0, 1.0, 6000.0};
-  p.doubled.trail = {0.16, 0.24, 0.5};
-  p.doubled.contact_length = 0.17;
-  return p;
-}
+// The shared sample (massless_samples.hpp), with the specification's trail law.
+TMeasyParameters tmeasy() { return test::sample_tmeasy(2); }
 
 // Two loads of rig-like curves; `offsets` adds rolling resistance, ply steer and its moment.
 TabularModel tabular(bool offsets) {

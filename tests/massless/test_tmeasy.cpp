@@ -11,30 +11,16 @@
 #include <numbers>
 
 #include "../support/require_argument_error.hpp"
+#include "massless_samples.hpp"
 
 using namespace fetire;
 using namespace fetire::massless;
 
 namespace {
 
-// dF0 = 120 kN, sM = 0.1, FM = 4 kN, sS = 0.8, FS = 3.6 kN: p = dF0 sM / FM - 2 = 1.
-TMeasyCurve longitudinal() { return {120000.0, 0.1, 4000.0, 0.8, 3600.0}; }
-// dF0 = 60 kN, sM = 0.2, FM = 3.8 kN, sS = 0.9, FS = 3.4 kN: p = 60000 * 0.2 / 3800 - 2 = 1.158.
-TMeasyCurve lateral() { return {60000.0, 0.2, 3800.0, 0.9, 3400.0}; }
-
-TMeasyParameters sample() {
-  TMeasyParameters p;
-  p.rated_load = 3000.0;
-  p.rated.x = longitudinal();
-  p.rated.y = lateral();
-  p.rated.trail = {0.18, 0.2, 0.4};
-  p.rated.contact_length = 0.12;
-  p.doubled.x = {200000.0, 0.12, 7000.0, 0.9, 6200.0};
-  p.doubled.y = {100000.0, 0.25, 6800.0, 1.0, 6000.0};
-  p.doubled.trail = {0.16, 0.24, 0.5};
-  p.doubled.contact_length = 0.17;
-  return p;
-}
+TMeasyCurve longitudinal() { return test::sample_longitudinal_curve(); }
+TMeasyCurve lateral() { return test::sample_lateral_curve(); }
+TMeasyParameters sample() { return test::sample_tmeasy(1); }
 
 double slope(const TMeasyCurve& c, double s, double h) { return (c.force(s + h) - c.force(s - h)) / (2.0 * h); }
 

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/require_argument_error.hpp"
+#include "massless_samples.hpp"
 
 using namespace fetire;
 using namespace fetire::massless;
@@ -68,17 +69,7 @@ solve::BoundedLeastSquaresProblem rosenbrock_problem(double upper_p1) {
 
 // A physical TMEasy at F_N = 3 kN and 6 kN (p = dF0 sM / FM - 2 between 1 and 1.7).
 TMeasyParameters known_tmeasy(int nMz) {
-  TMeasyParameters p;
-  p.rated_load = 3000.0;
-  p.nMz = nMz;
-  p.rated.x = {120000.0, 0.1, 4000.0, 0.8, 3600.0};
-  p.rated.y = {60000.0, 0.2, 3800.0, 0.9, 3400.0};
-  p.rated.trail = {0.18, 0.2, 0.4};
-  p.rated.contact_length = 0.12;
-  p.doubled.x = {200000.0, 0.12, 7000.0, 0.9, 6200.0};
-  p.doubled.y = {100000.0, 0.25, 6800.0, 1.0, 6000.0};
-  p.doubled.trail = {0.16, 0.24, 0.5};
-  p.doubled.contact_length = 0.17;
+  TMeasyParameters p = test::sample_tmeasy(nMz);
   if (nMz == 2) p.rated.trail.slip_at_vanishing = p.rated.trail.slip_at_zero_trail;
   if (nMz == 2) p.doubled.trail.slip_at_vanishing = p.doubled.trail.slip_at_zero_trail;
   return p;

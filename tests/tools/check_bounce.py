@@ -16,29 +16,13 @@ import os
 import subprocess
 import sys
 
+from check_common import check, failures, has_matplotlib
+
 KEYS = ["beta_s", "impact_velocities_m_per_s", "apex_heights_m", "velocity_ratios", "height_ratios", "tire",
         "tire_file", "element", "n_s", "n_alpha", "coordinates", "drop_height_m", "duration_s", "completed",
         "end_time_s", "message", "steps", "failed_steps", "factorizations", "newton_iterations", "wall_time_s",
         "history_csv"]
 HEADER = ["time_s", "centre_height_m", "centre_velocity_m_per_s", "normal_force_N"]
-failures = []
-
-
-def check(condition, what):
-    print(("ok    " if condition else "FAIL  ") + what)
-    if not condition:
-        failures.append(what)
-
-
-def has_matplotlib():
-    """As tools/plot-bounce.py finds it: python3 on PATH, else the system interpreter."""
-    for python in ("python3", "/usr/bin/python3"):
-        try:
-            if subprocess.run([python, "-c", "import matplotlib"], capture_output=True).returncode == 0:
-                return True
-        except OSError:
-            pass
-    return False
 
 
 def run(fetire, tire, out):

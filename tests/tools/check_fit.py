@@ -27,27 +27,10 @@ import subprocess
 import sys
 import tempfile
 
+from check_common import check, failures, has_matplotlib
+
 PNGS = ["Fx_sx_fit.png", "Fy_alpha_fit.png", "Mz_alpha_fit.png"]
 RATED_LOAD = 3000.0
-failures = []
-
-
-def check(condition, what):
-    print(("ok    " if condition else "FAIL  ") + what, flush=True)
-    if not condition:
-        failures.append(what)
-    return condition
-
-
-def has_matplotlib():
-    """As check_rig.py decides: python3 on PATH, else the system interpreter."""
-    for python in ("python3", "/usr/bin/python3"):
-        try:
-            if subprocess.run([python, "-c", "import matplotlib"], capture_output=True).returncode == 0:
-                return True
-        except OSError:
-            pass
-    return False
 
 
 def fetire_fit(fetire, *arguments):

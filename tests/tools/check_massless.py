@@ -18,13 +18,7 @@ import subprocess
 import sys
 import tempfile
 
-failures = []
-
-
-def check(condition, what):
-    print(("ok    " if condition else "FAIL  ") + what)
-    if not condition:
-        failures.append(what)
+from check_common import check, failures
 
 
 VERTICAL = {"R0_m": 0.3264, "Kz_N_per_m": 190000.0, "Dz_N_s_per_m": 300.0,

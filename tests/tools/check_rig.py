@@ -36,6 +36,8 @@ import tempfile
 import time
 import xml.etree.ElementTree as ElementTree
 
+from check_common import check, failures, has_matplotlib
+
 QUICK = ["--n-s", "8", "--n-alpha", "24", "--loads", "2,3", "--sx-max", "4", "--sx-step", "2", "--alpha-max", "2",
          "--alpha-step", "1", "--transition-time", "0.05", "--hold-time-x", "0.1", "--hold-time-y", "0.1",
          "--averaging-time", "0.05", "--free-rolling-time", "0.1", "--settle-time", "0.05", "--turn-time", "0.1"]
@@ -53,25 +55,6 @@ CSV_HEADERS = {
     "lateral": ["alpha_deg", "Fy_N", "Mz_Nm", "Fx_N", "N_N", "FrPower_W", "wear_index_y"],
 }
 PNGS = ["static.png", "Fx_sx.png", "Fy_alpha.png", "Mz_alpha.png", "wear_x_sx.png", "wear_y_alpha.png"]
-failures = []
-
-
-def check(condition, what):
-    print(("ok    " if condition else "FAIL  ") + what, flush=True)
-    if not condition:
-        failures.append(what)
-    return condition
-
-
-def has_matplotlib():
-    """As check_bounce.py decides: python3 on PATH, else the system interpreter."""
-    for python in ("python3", "/usr/bin/python3"):
-        try:
-            if subprocess.run([python, "-c", "import matplotlib"], capture_output=True).returncode == 0:
-                return True
-        except OSError:
-            pass
-    return False
 
 
 def fresh_directory(path):
