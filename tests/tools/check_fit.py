@@ -27,7 +27,7 @@ import subprocess
 import sys
 import tempfile
 
-from check_common import check, failures, has_matplotlib
+from check_common import check, check_pngs, failures
 
 PNGS = ["Fx_sx_fit.png", "Fy_alpha_fit.png", "Mz_alpha_fit.png"]
 RATED_LOAD = 3000.0
@@ -128,19 +128,6 @@ def check_vertical(rig, model, name, damping):
           f"{name}: R0, the rolling radii per load are the rig's, Dz = {damping}")
 
 
-def check_pngs(directory, p):
-    if has_matplotlib():
-        for png in PNGS:
-            path = os.path.join(directory, png)
-            ok = os.path.isfile(path)
-            if ok:
-                with open(path, "rb") as f:
-                    ok = f.read(8) == b"\x89PNG\r\n\x1a\n"
-            check(ok, f"{png} is written (a PNG file)")
-    else:
-        check("warning: no plot" in p.stderr, "without matplotlib: a warning that there are no plots")
-
-
 def run(fetire, rig_file, directory):
     if os.path.exists(directory):
         shutil.rmtree(directory)
@@ -188,7 +175,7 @@ def run(fetire, rig_file, directory):
     check(all((c, k) in kinds for c in ("Fx", "Fy", "Mz") for k in ("rig", "tabular", "tmeasy",
                                                                      "tmeasy_plus_free_rolling")),
           "fit_curves.csv: rig points, tabular and TMEasy values of every curve")
-    check_pngs(directory, p)
+    check_pngs(directory, PNGS, p)
 
     quiet = os.path.join(directory, "nmz1")
     p = fetire_fit(fetire, rig_file, "--rated-load", "3000", "--nmz", "1", "--vertical-damping", "250", "--no-plots",

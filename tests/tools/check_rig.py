@@ -36,7 +36,7 @@ import tempfile
 import time
 import xml.etree.ElementTree as ElementTree
 
-from check_common import check, failures, has_matplotlib
+from check_common import check, check_pngs, failures
 
 QUICK = ["--n-s", "8", "--n-alpha", "24", "--loads", "2,3", "--sx-max", "4", "--sx-step", "2", "--alpha-max", "2",
          "--alpha-step", "1", "--transition-time", "0.05", "--hold-time-x", "0.1", "--hold-time-y", "0.1",
@@ -183,21 +183,6 @@ def check_csv(directory, result):
               "static.csv has rig.json's loads and deflections")
 
 
-def check_pngs(directory, p):
-    if has_matplotlib():
-        for png in PNGS:
-            path = os.path.join(directory, png)
-            ok = os.path.isfile(path)
-            if ok:
-                with open(path, "rb") as f:
-                    ok = f.read(8) == b"\x89PNG\r\n\x1a\n"
-            check(ok, f"{png} is written (a PNG file)")
-    else:
-        check("warning: no plot" in p.stderr, "without matplotlib: a warning that there are no plots")
-        left = [png for png in PNGS if os.path.exists(os.path.join(directory, png))]
-        check(not left, f"without matplotlib: no PNG (found {left})")
-
-
 def check_paraview(directory, stem):
     """DIR/paraview/<stem>_tire.pvd and <stem>_contact.pvd, each listing >= 2 existing .vtu
     files with increasing times; nothing else there."""
@@ -250,7 +235,7 @@ def run(fetire, tire, directory):
         return
     check_physics(result)
     check_csv(directory, result)
-    check_pngs(directory, p)
+    check_pngs(directory, PNGS, p)
     check_paraview(directory, "lateral_3kN")
 
 
