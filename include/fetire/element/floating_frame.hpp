@@ -401,7 +401,9 @@ void frame_element_tangents(const ElementReference& reference, const Eigen::Matr
                             const Vector24& q, const Vector24& q_dot, const Matrix3& A_0f,
                             const FrameElementState<double>& s, Matrix24& force_q, Matrix24& force_qdot) {
   // Products whose inner dimension is 3 or 6 are written lazyProduct: Eigen would send them
-  // to its blocked GEMM, whose packing costs more than the arithmetic at these sizes.
+  // to its blocked GEMM, whose packing costs more than the arithmetic at these sizes. The few
+  // with inner dimension 12 to 18 and 24 x 24 results go to the GEMM: its register blocking
+  // (independent accumulators) beats the lazy product's one dependent chain per coefficient.
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
   const LocalDeformation<double>& local = s.local;
   const Matrix3& A = A_0f;
@@ -558,7 +560,8 @@ void frame_element_tangents(const ElementReference& reference, const Eigen::Matr
   const Eigen::Matrix<double, 18, 12> modal_frame = modes_t_mass * frame_partials;
   Eigen::Matrix<double, 12, 24> frame_rates;
   frame_rates << X, xi;
-  Eigen::Matrix<double, 18, 24> y_rate = modal_frame.lazyProduct(frame_rates);
+  Eigen::Matrix<double, 18, 24> y_rate;
+  y_rate.noalias() = modal_frame * frame_rates;  // GEMM
   Eigen::Matrix<double, 18, 24> y = modal_frame.rightCols<6>().lazyProduct(X);
   for (int i = 0; i < 4; ++i) {
     y_rate.middleCols<6>(6 * i).noalias() += modes_t_mass.middleCols<6>(6 * i) * z1_node[i];
@@ -568,13 +571,14 @@ void frame_element_tangents(const ElementReference& reference, const Eigen::Matr
   const Eigen::Matrix<double, 18, 1>& omega_squared = reference.modes.omega_squared;
   const Eigen::Matrix<double, 18, 1> modal_damping =
       reference.damping.delta * reference.omega + reference.damping.beta * omega_squared;
-  Eigen::Matrix<double, 18, 48> modal_forces;
-  modal_forces.leftCols<24>() = omega_squared.asDiagonal() * y + modal_damping.asDiagonal() * y_rate;
-  modal_forces.rightCols<24>() = modal_damping.asDiagonal() * y;
-  const Eigen::Matrix<double, 24, 48> elastic = y.transpose().lazyProduct(modal_forces);
-
-  force_q = elastic.leftCols<24>();
-  force_qdot = elastic.rightCols<24>();
+  const Eigen::Matrix<double, 18, 24> modal_forces =
+      omega_squared.asDiagonal() * y + modal_damping.asDiagonal() * y_rate;
+  force_q.noalias() = y.transpose() * modal_forces;  // GEMM
+  // Y^T c Y is symmetric: its lower triangle by dot products of Y's columns, mirrored (half
+  // the arithmetic of the full product).
+  const Eigen::Matrix<double, 18, 24> damped = modal_damping.asDiagonal() * y;
+  for (int j = 0; j < 24; ++j)
+    for (int i = j; i < 24; ++i) force_qdot(i, j) = force_qdot(j, i) = y.col(i).dot(damped.col(j));
 
   // (T7) Inertia, continued.
   const Eigen::Matrix<double, 3, 24> x_phi = X.bottomRows<3>();
@@ -599,7 +603,7 @@ void frame_element_tangents(const ElementReference& reference, const Eigen::Matr
   left.rightCols<6>() = X_t;
   Eigen::Matrix<double, 15, 24> right;
   right << X, xi.bottomRows<3>(), eg_node + eg_frame.lazyProduct(X);
-  force_q.noalias() += left.lazyProduct(right);
+  force_q.noalias() += left * right;  // GEMM
   force_qdot.noalias() += dk_omega.lazyProduct(x_phi);
   for (int i = 0; i < 4; ++i) force_q.block<6, 6>(6 * i, 6 * i) += z2_node[i];
 }
