@@ -8,6 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev            # dense/sparse linear algebra
   libsundials-dev          # IDA, CVODE, ARKODE, KINSOL, KLU
+  libsuitesparse-dev       # KLU and CHOLMOD headers (METIS ordering of the Newton matrices)
   coinor-libipopt-dev      # equilibrium, identification, fits
   libspectra-dev           # Lanczos / shift-invert eigenvalues
   catch2                   # tests

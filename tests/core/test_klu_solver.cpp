@@ -223,3 +223,77 @@ TEST_CASE("a moved KluSolver keeps its factorisation, the moved-from one can ana
   none.solve(nothing);
   CHECK(none.rcond() == 1.0);
 }
+
+namespace {
+/// The pattern of a shell-like mesh closed on itself: an nx x ny grid of nodes, periodic in x
+/// (a ring, as the tire's mesh), `dofs` coordinates per node, every coordinate of a node
+/// coupled to those of its eight neighbours; values random with a dominant diagonal.
+SparseMatrix ring_mesh_matrix(int nx, int ny, int dofs, std::mt19937& random) {
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<Eigen::Triplet<double, int>> entries;
+  const auto node = [&](int i, int j) { return ((i + nx) % nx) * ny + j; };
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int di = -1; di <= 1; ++di)
+        for (int dj = -1; dj <= 1; ++dj) {
+          if (j + dj < 0 || j + dj >= ny) continue;
+          for (int a = 0; a < dofs; ++a)
+            for (int b = 0; b < dofs; ++b) {
+              const int row = dofs * node(i, j) + a, column = dofs * node(i + di, j + dj) + b;
+              entries.emplace_back(row, column, row == column ? 100.0 : uniform(random));
+            }
+        }
+  SparseMatrix m(dofs * nx * ny, dofs * nx * ny);
+  m.setFromTriplets(entries.begin(), entries.end());
+  m.makeCompressed();
+  return m;
+}
+} // namespace
+
+TEST_CASE("KLU orders by METIS nested dissection from metis_min_size coordinates on (automatic) or when asked, by "
+          "AMD below or when asked, and the solutions agree",
+          "[core][fast]") {
+  std::mt19937 random(5);
+  // 60 x 8 nodes x 6 coordinates = 2880 >= metis_min_size: a ring like the tire's mesh.
+  const SparseMatrix ring = ring_mesh_matrix(60, 8, 6, random);
+  REQUIRE(ring.rows() >= KluSolver::metis_min_size);
+  Eigen::VectorXd b(ring.rows());
+  for (auto& x : b) x = std::uniform_real_distribution<double>(-1.0, 1.0)(random);
+
+  KluSolver automatic, amd(fetire::KluOrdering::amd), metis(fetire::KluOrdering::metis);
+  Eigen::VectorXd x_automatic = b, x_amd = b, x_metis = b;
+  for (auto [solver, x] : {std::pair{&automatic, &x_automatic}, std::pair{&amd, &x_amd}, std::pair{&metis, &x_metis}}) {
+    solver->analyze(ring);
+    REQUIRE(solver->factorize(ring));
+    solver->solve(*x);
+    CHECK((ring * *x - b).norm() <= 1e-13 * b.norm());
+  }
+  CHECK(automatic.metis_ordered());
+  CHECK_FALSE(amd.metis_ordered());
+  CHECK(metis.metis_ordered());
+  CHECK((x_amd - x_metis).norm() <= 1e-12 * x_amd.norm());
+  INFO("factor entries: AMD " << amd.factor_nonzeros() << ", METIS " << metis.factor_nonzeros());
+  CHECK(automatic.factor_nonzeros() == metis.factor_nonzeros());
+
+  // Below the threshold automatic is AMD; METIS on request orders small patterns too, a
+  // diagonal one (a graph without edges) included.
+  std::mt19937 small_random(2);
+  SparseMatrix small = random_pattern(120, small_random);
+  randomise(small, small_random);
+  KluSolver small_automatic, small_metis(fetire::KluOrdering::metis);
+  small_automatic.analyze(small);
+  CHECK_FALSE(small_automatic.metis_ordered());
+  small_metis.analyze(small);
+  CHECK(small_metis.metis_ordered());
+  REQUIRE(small_metis.factorize(small));
+  CHECK(relative_error_against_dense(small_metis, small, small_random) < 1e-10);
+  SparseMatrix diagonal(50, 50);
+  diagonal.setIdentity();
+  diagonal.makeCompressed();
+  KluSolver diagonal_metis(fetire::KluOrdering::metis);
+  diagonal_metis.analyze(diagonal);
+  REQUIRE(diagonal_metis.factorize(diagonal));
+  Eigen::VectorXd ones = Eigen::VectorXd::Ones(50);
+  diagonal_metis.solve(ones);
+  CHECK((ones - Eigen::VectorXd::Ones(50)).norm() == 0.0);
+}

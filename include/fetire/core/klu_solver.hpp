@@ -6,7 +6,7 @@
 ///
 /// | call | KLU | cost |
 /// |---|---|---|
-/// | `analyze(pattern)` | `klu_analyze`: BTF (block triangular form), then AMD on each block | once per pattern |
+/// | `analyze(pattern)` | `klu_analyze`: BTF (block triangular form), then a fill-reducing order of each block: AMD, or METIS nested dissection (below) | once per pattern |
 /// | `factorize(values)`, the first time or after a fallback | `klu_factor`: partial pivoting (diagonal preferred), row scaling by the largest entry | full |
 /// | `factorize(values)` afterwards | `klu_refactor`: the same pivot order, new values | no pivot search: 0.65 of `klu_factor` on the tire's pattern |
 /// | `solve(b)` | `klu_solve`, in place | two triangular solves |
@@ -20,6 +20,15 @@
 /// falls below `min_reciprocal_pivot_growth` (the checks cost O(nnz(A) + nnz(U)): 40 % of
 /// a tridiagonal refactorisation, 4 % on the tire's pattern). SUNDIALS' SUNLinSol_KLU checks the
 /// condition number only, and reports a failure where klu_refactor meets a zero pivot.
+///
+/// **Ordering.** KLU orders each block by AMD unless told otherwise. On the tire's Newton
+/// matrices (a shell mesh closed around the wheel, thousands of coordinates) METIS nested
+/// dissection of the pattern of A + A^T leaves fewer entries in the factors: on the bundled
+/// tire's 8282-coordinate matrix 1.12 million against 1.21 million per factor, 4.3e8 against
+/// 5.8e8 flops, a refactorisation of 0.17 s against 0.22 s. `KluOrdering::automatic` (the
+/// default) takes METIS from `metis_min_size` coordinates on and AMD below, where the orders
+/// hardly differ and METIS' own cost would show. METIS is called through CHOLMOD
+/// (cholmod_metis on the symmetrised pattern), handed to KLU as its user ordering.
 ///
 /// `factorize` returns false, with the reason in `last_error()`, for a matrix that KLU
 /// finds singular (an exactly zero pivot even with fresh pivoting) or that has a non-finite
@@ -42,11 +51,19 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <suitesparse/cholmod.h>
 #include <suitesparse/klu.h>
 
 #include "fetire/core/error.hpp"
 
 namespace fetire {
+
+/// The fill-reducing order of KluSolver (file comment, "Ordering").
+enum class KluOrdering {
+  automatic,  ///< METIS from KluSolver::metis_min_size coordinates on, AMD below
+  amd,        ///< approximate minimum degree (KLU's default)
+  metis,      ///< METIS nested dissection of the pattern of A + A^T
+};
 
 /// Sparse LU by KLU on a fixed pattern (see the file comment). Move-only.
 class KluSolver {
@@ -61,9 +78,14 @@ public:
   /// with fresh pivots: the old pivot order would cost about -log10 of it in digits.
   static constexpr double min_reciprocal_pivot_growth = 1e-8;
 
-  /// KLU's default controls (klu_defaults): BTF on, AMD ordering, pivot tolerance 0.001,
-  /// row scaling by the largest entry, stop at the first zero pivot.
-  KluSolver() noexcept { klu_defaults(&common_); }
+  /// Patterns of at least this order are ordered by METIS under KluOrdering::automatic.
+  static constexpr int metis_min_size = 2000;
+
+  /// KLU's default controls (klu_defaults: BTF on, pivot tolerance 0.001, row scaling by the
+  /// largest entry, stop at the first zero pivot) with the given fill-reducing order.
+  explicit KluSolver(KluOrdering ordering = KluOrdering::automatic) noexcept : ordering_(ordering) {
+    klu_defaults(&common_);
+  }
 
   KluSolver(const KluSolver&) = delete;
   KluSolver& operator=(const KluSolver&) = delete;
@@ -94,6 +116,9 @@ public:
     row_indices_.assign(pattern.innerIndexPtr(), pattern.innerIndexPtr() + nonzeros);
     analyzed_ = true;
     if (n_ == 0) return;  // nothing to order; factorize and solve are trivial
+    metis_ordered_ = ordering_ == KluOrdering::metis || (ordering_ == KluOrdering::automatic && n_ >= metis_min_size);
+    common_.ordering = metis_ordered_ ? 3 : 0;  // 3: the user ordering, 0: AMD
+    common_.user_order = metis_ordered_ ? &metis_order : nullptr;
     symbolic_ = klu_analyze(n_, column_starts_.data(), row_indices_.data(), &common_);
     if (symbolic_ == nullptr) {
       analyzed_ = false;
@@ -160,6 +185,8 @@ public:
       throw Error("KluSolver::solve: klu_solve failed (" + status_name(common_.status) + ")");
   }
 
+  /// True when the last analyze() ordered by METIS, false for AMD.
+  bool metis_ordered() const { return metis_ordered_; }
   /// Why the last factorize() returned false (empty after a success).
   std::string last_error() const { return error_; }
   bool analyzed() const { return analyzed_; }
@@ -205,6 +232,34 @@ private:
     return common_.rgrowth >= min_reciprocal_pivot_growth;
   }
 
+  /// KLU's user ordering: METIS nested dissection (through CHOLMOD) of the pattern of
+  /// B + B^T for a diagonal block B of order n (columns `column_starts`, rows `row_indices`),
+  /// written to `permutation`. Returns 0 when CHOLMOD fails (KLU then fails the analysis),
+  /// else 1: KLU needs a non-zero value only, and sizes its factors from `initmem` itself.
+  static int metis_order(int n, int* column_starts, int* row_indices, int* permutation, klu_common*) {
+    cholmod_common common;
+    cholmod_start(&common);
+    common.print = 0;
+    cholmod_sparse* block = cholmod_allocate_sparse(n, n, column_starts[n], 1, 1, 0, CHOLMOD_PATTERN, &common);
+    int ok = 0;
+    if (block != nullptr) {
+      std::copy(column_starts, column_starts + n + 1, static_cast<int*>(block->p));
+      std::copy(row_indices, row_indices + column_starts[n], static_cast<int*>(block->i));
+      cholmod_sparse* transposed = cholmod_transpose(block, 0, &common);
+      cholmod_sparse* symmetric =
+          transposed == nullptr ? nullptr : cholmod_add(block, transposed, nullptr, nullptr, 0, 0, &common);
+      if (symmetric != nullptr) {
+        symmetric->stype = 1;  // symmetric, upper part: cholmod_metis orders the graph of A + A^T
+        ok = cholmod_metis(symmetric, nullptr, 0, 1, permutation, &common);
+      }
+      cholmod_free_sparse(&symmetric, &common);
+      cholmod_free_sparse(&transposed, &common);
+    }
+    cholmod_free_sparse(&block, &common);
+    cholmod_finish(&common);
+    return ok ? 1 : 0;
+  }
+
   /// Throws for KLU's errors (negative status); returns for KLU_OK and KLU_SINGULAR.
   void check_status(const char* call) const {
     if (common_.status == KLU_OUT_OF_MEMORY) throw std::bad_alloc();
@@ -245,6 +300,8 @@ private:
     std::swap(n_, other.n_);
     std::swap(analyzed_, other.analyzed_);
     std::swap(factorized_, other.factorized_);
+    std::swap(ordering_, other.ordering_);
+    std::swap(metis_ordered_, other.metis_ordered_);
     std::swap(full_factorizations_, other.full_factorizations_);
     std::swap(refactorizations_, other.refactorizations_);
     error_.swap(other.error_);
@@ -256,6 +313,8 @@ private:
   std::vector<int> column_starts_, row_indices_;  // the analysed pattern (KLU takes non-const int*)
   int n_ = 0;
   bool analyzed_ = false, factorized_ = false;
+  KluOrdering ordering_ = KluOrdering::automatic;
+  bool metis_ordered_ = false;
   long long full_factorizations_ = 0, refactorizations_ = 0;
   std::string error_;
 };
