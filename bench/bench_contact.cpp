@@ -36,6 +36,8 @@
 #include "fetire/tire/static_equilibrium.hpp"
 #include "fetire/tire/tire_system.hpp"
 
+#include "instruction_set.hpp"
+
 using namespace fetire;
 using namespace fetire::tire;
 using Element = element::CraigBamptonTrapezoid;
@@ -214,7 +216,8 @@ int main(int argc, char** argv) {
     dump_newton_matrix(tire, dump_path.c_str());
     return 0;
   }
-  std::printf("bundled tire %s, mesh %zu x %zu\n", tire.name.c_str(), tire.mesh.segments, tire.mesh.sections);
+  std::printf("bundled tire %s, mesh %zu x %zu; compiled for %s\n", tire.name.c_str(), tire.mesh.segments,
+              tire.mesh.sections, fetire::bench::instruction_set());
   char setting[128];
   std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f", alpha.step, alpha.keep_decomposition_steps,
                 alpha.refactor_convergence_rate);

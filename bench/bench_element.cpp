@@ -17,6 +17,8 @@
 #include "fetire/io/tire_file.hpp"
 #include "fetire/tire/shell_properties.hpp"
 
+#include "instruction_set.hpp"
+
 using namespace fetire;
 using element::Vector24;
 
@@ -110,17 +112,16 @@ void time_formulation(const typename E::Model& model, const Vector24& q, const V
               E::name, force_us, tangent_us, dual_us, iterations, difference);
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
-  const std::string tire_file = argc > 1 ? argv[1] : std::string(FETIRE_DATA_DIR) + "/tires/195_70R15.json";
+/// The benchmark on the crown element of `tire_file`; \throws what reading the file throws.
+void run(const std::string& tire_file) {
   const auto model = crown_element(tire_file);
   Vector24 q, q_dot;
   sample_state(model, q, q_dot);
-  std::printf("crown element of %s: %.1f x %.1f mm, 24 DOF, lowest elastic frequency %.0f Hz\n", tire_file.c_str(),
+  std::printf("crown element of %s: %.1f x %.1f mm, 24 DOF, lowest elastic frequency %.0f Hz; compiled for %s\n",
+              tire_file.c_str(),
               1e3 * (model.reference->local_nodes[1] - model.reference->local_nodes[0]).norm(),
               1e3 * (model.reference->local_nodes[3] - model.reference->local_nodes[0]).norm(),
-              model.reference->omega[0] / (2 * pi));
+              model.reference->omega[0] / (2 * pi), fetire::bench::instruction_set());
   time_formulation<element::CraigBamptonTrapezoid>(model, q, q_dot);
   time_formulation<element::CorotationalTrapezoid>(model, q, q_dot);
 
@@ -131,5 +132,21 @@ int main(int argc, char** argv) {
   std::printf("difference of elastic forces (corotational vs Craig-Bampton) at 1 %% deformation: %.2e relative, "
               "strain energy %.6e J vs %.6e J\n",
               (a.force - b.force).norm() / a.force.norm(), a.elastic_energy, b.elastic_energy);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 2 || (argc == 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help"))) {
+    std::printf("usage: %s [tire.json]   (default: the bundled %s/tires/195_70R15.json)\n", argv[0], FETIRE_DATA_DIR);
+    return argc > 2 ? 1 : 0;
+  }
+  const std::string tire_file = argc > 1 ? argv[1] : std::string(FETIRE_DATA_DIR) + "/tires/195_70R15.json";
+  try {
+    run(tire_file);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "bench_element: %s\n", error.what());
+    return 1;
+  }
   return 0;
 }
