@@ -459,12 +459,22 @@ inline ElementModes element_modes(const LinearShellMatrices& matrices) {
                                     "rigid-body motions");
   const MatrixX rigid = rigid_llt.matrixL().solve(MatrixX(r.transpose())).transpose(); // R L^-T
 
-  // Z: orthonormal basis of the vectors x with rigid^T M x = 0
-  const Eigen::HouseholderQR<MatrixX> qr(MatrixX(m * rigid));
+  // The elastic problem is solved in Jacobi-scaled coordinates x = D y, D = diag(M)^-1/2: the
+  // mass of a rotation is t^2/12 times that of a translation, and the modes' M-orthonormality
+  // is only as good as eps cond(M) (cond(M) = 2.7e7 for a 2 mm steel trapezoid, 9.6 for
+  // D M D; H^T M H - I was 2e-10 with FMA arithmetic before the scaling).
+  if (!(m.diagonal().minCoeff() > 0.0))
+    throw NumericalError(function + ": the mass matrix has a diagonal entry <= 0 (not positive definite)");
+  const VectorX scale = m.diagonal().cwiseSqrt().cwiseInverse();
+  const MatrixX k_scaled = scale.asDiagonal() * k * scale.asDiagonal();
+  const MatrixX m_scaled = scale.asDiagonal() * m * scale.asDiagonal();
+  // Z: orthonormal basis of the scaled vectors y with rigid^T M D y = 0
+  const MatrixX rigid_scaled = scale.cwiseInverse().asDiagonal() * rigid;  // D^-1 rigid
+  const Eigen::HouseholderQR<MatrixX> qr(MatrixX(m_scaled * rigid_scaled));
   const MatrixX q = qr.householderQ();
   const MatrixX z = q.rightCols(18);
-  MatrixX kz = z.transpose() * k * z;
-  MatrixX mz = z.transpose() * m * z;
+  MatrixX kz = z.transpose() * k_scaled * z;
+  MatrixX mz = z.transpose() * m_scaled * z;
   kz = (0.5 * (kz + kz.transpose())).eval();
   mz = (0.5 * (mz + mz.transpose())).eval();
   const Eigen::GeneralizedSelfAdjointEigenSolver<MatrixX> solver(kz, mz);
@@ -484,7 +494,7 @@ inline ElementModes element_modes(const LinearShellMatrices& matrices) {
   ElementModes out;
   out.rigid = rigid;
   out.omega_squared = lambda;
-  out.H = z * solver.eigenvectors();
+  out.H = scale.asDiagonal() * (z * solver.eigenvectors());
   return out;
 }
 
