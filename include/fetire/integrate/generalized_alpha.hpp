@@ -35,6 +35,7 @@
 
 #include "fetire/core/error.hpp"
 #include "fetire/core/klu_solver.hpp"
+#include "fetire/integrate/anderson_acceleration.hpp"
 #include "fetire/integrate/integrator.hpp"
 #include "fetire/integrate/second_order_system.hpp"
 
@@ -100,6 +101,11 @@ struct GeneralizedAlphaOptions {
   /// the step changed by more than `refactor_step_change` (relative) since it was made.
   double refactor_convergence_rate = 0.3;
   double refactor_step_change = 0.25;
+  /// Anderson acceleration of the iteration with a kept matrix: each correction is combined
+  /// with up to this many earlier ones (0: off, plain chord/Newton iteration). It removes the
+  /// few slow error components a stale matrix leaves (a contact patch that moved) at no extra
+  /// residual; docs/theory/integrators.md "Anderson acceleration".
+  int anderson_depth = 0;
   double safety = 0.9;               ///< adaptive: new step = safety * h * error^(-1/3)
   double max_step_growth = 2.0;      ///< adaptive: largest growth factor after a step
   double min_step_growth = 1.2;      ///< adaptive: smaller growth is not taken (keeps the factorisation valid)
@@ -120,7 +126,8 @@ public:
   ///         accelerations cannot be computed (evaluate throws, M singular).
   GeneralizedAlpha(System& system, const Options& options, double t0, const Eigen::VectorXd& q0,
                    const Eigen::VectorXd& q_dot0)
-      : system_(system), options_(options), n_(static_cast<Eigen::Index>(system.size())) {
+      : system_(system), options_(options), n_(static_cast<Eigen::Index>(system.size())),
+        anderson_(options.anderson_depth) {
     check_options();
     p_ = alpha_parameters(options_.scheme, options_.rho_infinity);
     beta_prime_ = p_.beta * (1.0 - p_.alpha_f) / (1.0 - p_.alpha_m);
@@ -231,6 +238,8 @@ private:
     require_argument(o.keep_decomposition_steps >= 0, "keep_decomposition_steps", o.keep_decomposition_steps, ">= 0");
     require_argument(o.refactor_convergence_rate > 0.0 && o.refactor_convergence_rate < 1.0,
                      "refactor_convergence_rate", o.refactor_convergence_rate, "in (0, 1)");
+    require_argument(o.anderson_depth >= 0 && o.anderson_depth <= 20, "anderson_depth", o.anderson_depth,
+                     "in [0, 20]");
     require_argument(o.safety > 0.0 && o.safety <= 1.0, "safety", o.safety, "in (0, 1]");
     require_argument(o.max_step_growth >= o.min_step_growth && o.min_step_growth >= 1.0, "min_step_growth",
                      o.min_step_growth, "in [1, max_step_growth]");
@@ -370,6 +379,7 @@ private:
     if (h != rate_step_) rate_factor_ = 20.0;  // the last rate was measured at another step size
     for (bool restarted = false;; restarted = true) {  // once more from the predictor with a new matrix
       bool fresh = false;  // a factorisation was made in this attempt
+      anderson_.clear();
       a_new_ = q_ddot_;
       q_new_ = q_hat_;
       v_new_ = v_hat_;
@@ -391,6 +401,7 @@ private:
           if (!factorize(h, c_v, c_q, cause)) return false;
           refactor = !keep;  // full Newton: a new matrix at every iteration
           fresh = true;
+          anderson_.clear();  // the earlier corrections were made with another matrix
           if (keep) m = 0;  // full Newton measures its rate across the new matrices
         }
         const Eigen::VectorXd& residual = system_.residual();
@@ -400,9 +411,11 @@ private:
         }
         delta_ = residual;
         solver_.solve(delta_);
-        a_new_ -= delta_;
-        q_new_ -= c_q * delta_;
-        v_new_ -= c_v * delta_;
+        update_ = -delta_;
+        if (options_.anderson_depth > 0) anderson_.accelerate(a_new_, weight_, update_);
+        a_new_ += update_;
+        q_new_ += c_q * update_;
+        v_new_ += c_v * update_;
         ++statistics_.newton_iterations;
         const double norm = c_q * weighted_norm(delta_);
         if (!std::isfinite(norm)) {
@@ -435,7 +448,10 @@ private:
           converged = true;
           break;
         }
-        if (!fresh && rate > options_.refactor_convergence_rate) refactor = true;  // slow with a kept matrix: renew
+        // Slow with a kept matrix: renew. With acceleration its first correction (m = 1) is
+        // the plain chord's, so the rate is judged from the second on.
+        const bool judged = options_.anderson_depth == 0 || m >= 2;
+        if (!fresh && judged && rate > options_.refactor_convergence_rate) refactor = true;
       }
       if (converged) return true;
       if (fresh || restarted) {
@@ -468,7 +484,8 @@ private:
   Eigen::VectorXd angle_weight_, weight_;
   double t_ = 0.0, h_ = 0.0;
   Eigen::VectorXd q_, v_, q_ddot_, a_;                          // state after the last accepted step
-  Eigen::VectorXd q_new_, v_new_, a_new_, q_hat_, v_hat_, delta_;  // workspaces of a step
+  Eigen::VectorXd q_new_, v_new_, a_new_, q_hat_, v_hat_, delta_, update_;  // workspaces of a step
+  AndersonAcceleration anderson_;
   SparseMatrix newton_;
   KluSolver solver_;  // M for the initial accelerations, then the Newton matrices
   bool pattern_ready_ = false, factorization_valid_ = false;
