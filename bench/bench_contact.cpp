@@ -31,6 +31,7 @@
 #include "fetire/integrate/simulation.hpp"
 #include "fetire/io/tire_file.hpp"
 #include "fetire/road/flat_road.hpp"
+#include "fetire/rig/free_rolling.hpp"
 #include "fetire/road/ground.hpp"
 #include "fetire/tire/inflation.hpp"
 #include "fetire/tire/static_equilibrium.hpp"
@@ -58,14 +59,6 @@ Law road_law(const TireDescription& tire) {
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 Eigen::Matrix<double, 6, 1> zero_pose() { return Eigen::Matrix<double, 6, 1>::Zero(); }
-
-integrate::GeneralizedAlphaOptions rolling_integrator() {
-  integrate::GeneralizedAlphaOptions alpha;
-  alpha.rho_infinity = 0.8;
-  alpha.step = 2e-4;
-  alpha.keep_decomposition_steps = 10;
-  return alpha;
-}
 
 void print_run(const char* what, const System& system, double duration, double wall,
                const integrate::IntegratorStatistics& s, const contact::ContactTotals& totals) {
@@ -185,7 +178,7 @@ int main(int argc, char** argv) {
   double rolling_time = 0.02, drop_time = 0.1;
   std::vector<std::string> runs{"ga1", "ga2", "ga-renew", "ida", "cvode", "drop", "drop-small"};
   std::string dump_path;
-  integrate::GeneralizedAlphaOptions alpha = rolling_integrator();
+  integrate::GeneralizedAlphaOptions alpha = rig::rolling_integrator();  // the rig's, the default
   int sundials_keep = 10;
   app.add_option("rolling_time", rolling_time, "simulated seconds of free rolling")->capture_default_str();
   app.add_option("drop_time", drop_time, "simulated seconds of the drop")->capture_default_str();
@@ -199,6 +192,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--refactor-rate", alpha.refactor_convergence_rate,
                  "generalized-alpha: renew a kept factorisation when Newton contracts slower")
+      ->capture_default_str();
+  app.add_option("--anderson", alpha.anderson_depth,
+                 "generalized-alpha: Anderson acceleration depth of the kept-matrix iteration (0: off)")
       ->capture_default_str();
   app.add_option("--rtol", alpha.relative_tolerance, "generalized-alpha relative tolerance")->capture_default_str();
   app.add_option("--atol", alpha.absolute_tolerance, "generalized-alpha absolute tolerance, m")->capture_default_str();
@@ -219,8 +215,8 @@ int main(int argc, char** argv) {
   std::printf("bundled tire %s, mesh %zu x %zu; compiled for %s\n", tire.name.c_str(), tire.mesh.segments,
               tire.mesh.sections, fetire::bench::instruction_set());
   char setting[128];
-  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f", alpha.step, alpha.keep_decomposition_steps,
-                alpha.refactor_convergence_rate);
+  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f anderson %d", alpha.step,
+                alpha.keep_decomposition_steps, alpha.refactor_convergence_rate, alpha.anderson_depth);
   integrate::GeneralizedAlphaOptions renew = alpha;
   renew.keep_decomposition_steps = 1;
   integrate::IdaOptions ida;
