@@ -297,3 +297,76 @@ TEST_CASE("KLU orders by METIS nested dissection from metis_min_size coordinates
   diagonal_metis.solve(ones);
   CHECK((ones - Eigen::VectorXd::Ones(50)).norm() == 0.0);
 }
+
+namespace {
+/// True if `order` holds each of 0 .. n-1 once.
+template <typename Index>
+bool is_permutation_of_columns(const std::vector<Index>& order) {
+  std::vector<bool> seen(order.size(), false);
+  for (const Index k : order) {
+    if (k < 0 || k >= static_cast<Index>(order.size()) || seen[static_cast<std::size_t>(k)]) return false;
+    seen[static_cast<std::size_t>(k)] = true;
+  }
+  return true;
+}
+
+/// Entries of L and U when KLU's 64-bit interface factorises `m` with the given controls.
+double klu_l_factor_entries(const SparseMatrix& m, klu_l_common& common) {
+  const std::vector<SuiteSparse_long> starts(m.outerIndexPtr(), m.outerIndexPtr() + m.cols() + 1);
+  const std::vector<SuiteSparse_long> rows(m.innerIndexPtr(), m.innerIndexPtr() + m.nonZeros());
+  std::vector<double> values(m.valuePtr(), m.valuePtr() + m.nonZeros());
+  klu_l_symbolic* symbolic = klu_l_analyze(m.cols(), const_cast<SuiteSparse_long*>(starts.data()),
+                                           const_cast<SuiteSparse_long*>(rows.data()), &common);
+  REQUIRE(symbolic != nullptr);
+  klu_l_numeric* numeric = klu_l_factor(const_cast<SuiteSparse_long*>(starts.data()),
+                                        const_cast<SuiteSparse_long*>(rows.data()), values.data(), symbolic, &common);
+  REQUIRE(numeric != nullptr);
+  const double entries = static_cast<double>(numeric->lnz + numeric->unz);
+  klu_l_free_numeric(&numeric, &common);
+  klu_l_free_symbolic(&symbolic, &common);
+  return entries;
+}
+} // namespace
+
+TEST_CASE("the fill-reducing orders: METIS and its AMD fallback are permutations, the 64-bit callback that the "
+          "SUNDIALS solvers' KLU gets is the same order and factorises as KluSolver does",
+          "[core][fast]") {
+  std::mt19937 random(11);
+  const SparseMatrix ring = ring_mesh_matrix(60, 8, 6, random);
+  const int n = static_cast<int>(ring.rows());
+  std::vector<int> metis(n), amd(n);
+  REQUIRE(fetire::detail::metis_order(n, ring.outerIndexPtr(), ring.innerIndexPtr(), metis.data()));
+  REQUIRE(fetire::detail::amd_order_of(n, ring.outerIndexPtr(), ring.innerIndexPtr(), amd.data()));
+  CHECK(is_permutation_of_columns(metis));
+  CHECK(is_permutation_of_columns(amd));
+  CHECK(metis != amd);
+  std::vector<int> chosen(n);
+  REQUIRE(fetire::detail::fill_reducing_order(n, ring.outerIndexPtr(), ring.innerIndexPtr(), chosen.data()));
+  CHECK(chosen == metis);  // METIS did not fail, so no fallback
+
+  std::vector<SuiteSparse_long> starts(ring.outerIndexPtr(), ring.outerIndexPtr() + n + 1);
+  std::vector<SuiteSparse_long> rows(ring.innerIndexPtr(), ring.innerIndexPtr() + ring.nonZeros());
+  std::vector<SuiteSparse_long> order_long(n);
+  CHECK(fetire::detail::fill_reducing_order_long(n, starts.data(), rows.data(), order_long.data(), nullptr) == 1);
+  CHECK(std::vector<int>(order_long.begin(), order_long.end()) == metis);
+
+  klu_l_common with_metis, with_amd;
+  klu_l_defaults(&with_metis);
+  klu_l_defaults(&with_amd);
+  fetire::use_automatic_ordering(with_metis, n);
+  CHECK(with_metis.ordering == 3);
+  fetire::use_automatic_ordering(with_amd, KluSolver::metis_min_size - 1);  // below the threshold: AMD
+  CHECK(with_amd.ordering == 0);
+  CHECK(with_amd.user_order == nullptr);
+  const double metis_entries = klu_l_factor_entries(ring, with_metis), amd_entries = klu_l_factor_entries(ring, with_amd);
+  INFO("64-bit KLU factor entries: METIS " << metis_entries << ", AMD " << amd_entries);
+  // The 32-bit KluSolver with the same orders makes the same factors. (On this narrow ring AMD
+  // leaves fewer entries; on the tire's 8282-coordinate matrix METIS does, file comment.)
+  KluSolver reference_metis(fetire::KluOrdering::metis), reference_amd(fetire::KluOrdering::amd);
+  for (KluSolver* reference : {&reference_metis, &reference_amd}) {
+    reference->analyze(ring);
+    REQUIRE(reference->factorize(ring));
+  }
+  CHECK(static_cast<double>(reference_metis.factor_nonzeros()) == metis_entries);
+  CHECK(static_cast<double>(reference_amd.factor_nonzeros()) == amd_entries);
+}

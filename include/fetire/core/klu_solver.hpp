@@ -42,7 +42,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <string>
 #include <utility>
@@ -51,12 +53,73 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <suitesparse/amd.h>
 #include <suitesparse/cholmod.h>
 #include <suitesparse/klu.h>
 
 #include "fetire/core/error.hpp"
 
 namespace fetire {
+
+namespace detail {
+
+/// METIS nested dissection (through CHOLMOD) of the pattern of B + B^T for a square block B
+/// of order n (columns `column_starts`, rows `row_indices`), written to `permutation`
+/// (permutation[k]: the k-th pivot's column). False when CHOLMOD fails.
+inline bool metis_order(int n, const int* column_starts, const int* row_indices, int* permutation) {
+  cholmod_common common;
+  cholmod_start(&common);
+  common.print = 0;
+  cholmod_sparse* block = cholmod_allocate_sparse(n, n, column_starts[n], 1, 1, 0, CHOLMOD_PATTERN, &common);
+  int ok = 0;
+  if (block != nullptr) {
+    std::copy(column_starts, column_starts + n + 1, static_cast<int*>(block->p));
+    std::copy(row_indices, row_indices + column_starts[n], static_cast<int*>(block->i));
+    cholmod_sparse* transposed = cholmod_transpose(block, 0, &common);
+    cholmod_sparse* symmetric =
+        transposed == nullptr ? nullptr : cholmod_add(block, transposed, nullptr, nullptr, 0, 0, &common);
+    if (symmetric != nullptr) {
+      symmetric->stype = 1;  // symmetric, upper part: cholmod_metis orders the graph of B + B^T
+      ok = cholmod_metis(symmetric, nullptr, 0, 1, permutation, &common);
+    }
+    cholmod_free_sparse(&symmetric, &common);
+    cholmod_free_sparse(&transposed, &common);
+  }
+  cholmod_free_sparse(&block, &common);
+  cholmod_finish(&common);
+  return ok != 0;
+}
+
+/// AMD of the pattern of B + B^T (amd_order symmetrises itself), as metis_order. False when
+/// AMD fails (out of memory or an invalid pattern).
+inline bool amd_order_of(int n, const int* column_starts, const int* row_indices, int* permutation) {
+  const int status = amd_order(n, column_starts, row_indices, permutation, nullptr, nullptr);
+  return status == AMD_OK || status == AMD_OK_BUT_JUMBLED;
+}
+
+/// METIS, or AMD where METIS fails (CHOLMOD out of memory, or a METIS error): the order
+/// KluSolver and the SUNDIALS solvers' KLU use for large patterns.
+inline bool fill_reducing_order(int n, const int* column_starts, const int* row_indices, int* permutation) {
+  return metis_order(n, column_starts, row_indices, permutation) ||
+         amd_order_of(n, column_starts, row_indices, permutation);
+}
+
+/// fill_reducing_order for KLU's 64-bit interface (klu_l_*, which SUNDIALS' SUNLinSol_KLU
+/// uses with 64-bit indices): the pattern is copied to 32-bit indices (a KLU block of the
+/// tire has far fewer than 2^31 entries). Returns 1 on success, 0 on failure, as KLU wants.
+inline SuiteSparse_long fill_reducing_order_long(SuiteSparse_long n, SuiteSparse_long* column_starts,
+                                                 SuiteSparse_long* row_indices, SuiteSparse_long* permutation,
+                                                 klu_l_common*) {
+  if (n < 0 || column_starts[n] > static_cast<SuiteSparse_long>(std::numeric_limits<int>::max())) return 0;
+  const std::vector<int> starts(column_starts, column_starts + n + 1);
+  const std::vector<int> rows(row_indices, row_indices + column_starts[n]);
+  std::vector<int> order(static_cast<std::size_t>(n));
+  if (!fill_reducing_order(static_cast<int>(n), starts.data(), rows.data(), order.data())) return 0;
+  std::copy(order.begin(), order.end(), permutation);
+  return 1;
+}
+
+} // namespace detail
 
 /// The fill-reducing order of KluSolver (file comment, "Ordering").
 enum class KluOrdering {
@@ -232,32 +295,11 @@ private:
     return common_.rgrowth >= min_reciprocal_pivot_growth;
   }
 
-  /// KLU's user ordering: METIS nested dissection (through CHOLMOD) of the pattern of
-  /// B + B^T for a diagonal block B of order n (columns `column_starts`, rows `row_indices`),
-  /// written to `permutation`. Returns 0 when CHOLMOD fails (KLU then fails the analysis),
-  /// else 1: KLU needs a non-zero value only, and sizes its factors from `initmem` itself.
+  /// KLU's user ordering (detail::fill_reducing_order): 1 on success, 0 when both METIS and
+  /// AMD fail (KLU then fails the analysis). KLU needs a non-zero value only, and sizes its
+  /// factors from `initmem` itself.
   static int metis_order(int n, int* column_starts, int* row_indices, int* permutation, klu_common*) {
-    cholmod_common common;
-    cholmod_start(&common);
-    common.print = 0;
-    cholmod_sparse* block = cholmod_allocate_sparse(n, n, column_starts[n], 1, 1, 0, CHOLMOD_PATTERN, &common);
-    int ok = 0;
-    if (block != nullptr) {
-      std::copy(column_starts, column_starts + n + 1, static_cast<int*>(block->p));
-      std::copy(row_indices, row_indices + column_starts[n], static_cast<int*>(block->i));
-      cholmod_sparse* transposed = cholmod_transpose(block, 0, &common);
-      cholmod_sparse* symmetric =
-          transposed == nullptr ? nullptr : cholmod_add(block, transposed, nullptr, nullptr, 0, 0, &common);
-      if (symmetric != nullptr) {
-        symmetric->stype = 1;  // symmetric, upper part: cholmod_metis orders the graph of A + A^T
-        ok = cholmod_metis(symmetric, nullptr, 0, 1, permutation, &common);
-      }
-      cholmod_free_sparse(&symmetric, &common);
-      cholmod_free_sparse(&transposed, &common);
-    }
-    cholmod_free_sparse(&block, &common);
-    cholmod_finish(&common);
-    return ok ? 1 : 0;
+    return detail::fill_reducing_order(n, column_starts, row_indices, permutation) ? 1 : 0;
   }
 
   /// Throws for KLU's errors (negative status); returns for KLU_OK and KLU_SINGULAR.
@@ -318,5 +360,15 @@ private:
   long long full_factorizations_ = 0, refactorizations_ = 0;
   std::string error_;
 };
+
+/// Makes a KLU of the 64-bit interface order as KluSolver does under KluOrdering::automatic:
+/// METIS (AMD where METIS fails) from KluSolver::metis_min_size coordinates on, AMD below.
+/// For SUNDIALS' SUNLinSol_KLU (its klu_l_common from SUNLinSol_KLUGetCommon), before its
+/// first factorisation: SUNLinSol_KLUSetOrdering offers AMD, COLAMD and the natural order only.
+inline void use_automatic_ordering(klu_l_common& common, SuiteSparse_long n) {
+  const bool metis = n >= KluSolver::metis_min_size;
+  common.ordering = metis ? 3 : 0;  // 3: the user ordering, 0: AMD
+  common.user_order = metis ? &detail::fill_reducing_order_long : nullptr;
+}
 
 } // namespace fetire

@@ -33,6 +33,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "fetire/core/error.hpp"
+#include "fetire/core/klu_solver.hpp"
 #include "fetire/core/sundials_callback.hpp"
 #include "fetire/integrate/integrator.hpp"
 #include "fetire/integrate/second_order_system.hpp"
@@ -521,10 +522,13 @@ struct EliminationSolver {
     self->rhs2.reset(sundials_check_pointer(N_VNew_Serial(n, context), solver, "N_VNew_Serial"));
     self->klu.reset(
         sundials_check_pointer(SUNLinSol_KLU(self->x2.get(), self->matrix.get(), context), solver, "SUNLinSol_KLU"));
-    // AMD instead of SUNDIALS' default COLAMD: on the tire's Newton matrix (8282 unknowns)
-    // 0.34 s per factorisation and 2.4 M factor entries against 1.05 s and 5.8 M.
+    // Not SUNDIALS' default COLAMD: on the tire's Newton matrix (8282 unknowns) AMD takes
+    // 0.34 s per factorisation and 2.4 M factor entries against 1.05 s and 5.8 M, METIS 0.17 s
+    // per refactorisation against AMD's 0.22 s (core/klu_solver.hpp): KluSolver's choice.
     if (SUNLinSol_KLUSetOrdering(self->klu.get(), 0) != SUNLS_SUCCESS)
       throw NumericalError(std::string(solver) + ": SUNLinSol_KLUSetOrdering(AMD) failed");
+    static_assert(std::is_same_v<sun_klu_common, klu_l_common>, "SUNDIALS built with 64-bit indices");
+    use_automatic_ordering(*SUNLinSol_KLUGetCommon(self->klu.get()), n);
     SUNLinearSolver s = sundials_check_pointer(SUNLinSolNewEmpty(context), solver, "SUNLinSolNewEmpty");
     s->content = self.release();
     s->ops->gettype = gettype;

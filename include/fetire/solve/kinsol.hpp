@@ -26,6 +26,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "fetire/core/error.hpp"
+#include "fetire/core/klu_solver.hpp"
 #include "fetire/core/sundials_callback.hpp"
 #include "fetire/solve/nonlinear_system.hpp"
 
@@ -222,9 +223,12 @@ NonlinearSolveResult solve_with_kinsol(S& system, Eigen::VectorXd& x, const Nonl
       SUNSparseMatrix(n, n, std::max<sunindextype>(data.pattern.nonZeros(), 1), CSC_MAT, context), "SUNSparseMatrix"));
   k.linear_solver.reset(
       detail::kinsol_check_pointer(SUNLinSol_KLU(k.x.get(), k.matrix.get(), context), "SUNLinSol_KLU"));
-  // AMD ordering: about three times faster than SUNDIALS' default COLAMD on the tire's Jacobian.
+  // Not SUNDIALS' default COLAMD (AMD is about three times faster on the tire's Jacobian):
+  // KluSolver's choice, METIS from KluSolver::metis_min_size unknowns on, AMD below.
   if (SUNLinSol_KLUSetOrdering(k.linear_solver.get(), 0) != SUNLS_SUCCESS)
     throw NumericalError("KINSOL: SUNLinSol_KLUSetOrdering(AMD) failed");
+  static_assert(std::is_same_v<sun_klu_common, klu_l_common>, "SUNDIALS built with 64-bit indices");
+  use_automatic_ordering(*SUNLinSol_KLUGetCommon(k.linear_solver.get()), n);
   k.memory.reset(detail::kinsol_check_pointer(KINCreate(context), "KINCreate"));
   void* mem = k.memory.get();
   detail::kinsol_check(KINSetErrHandlerFn(mem, detail::kinsol_error_handler<S>, &data), "KINSetErrHandlerFn");
