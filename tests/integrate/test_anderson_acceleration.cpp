@@ -170,7 +170,7 @@ TEST_CASE("generalized-alpha with Anderson acceleration gives the same motion in
   CHECK(accelerated_stats.newton_iterations < 0.7 * plain_stats.newton_iterations);
 }
 
-TEST_CASE("an Anderson depth outside [0, 20] is an ArgumentError that names it", "[integrate][fast]") {
+TEST_CASE("an Anderson depth below 0 or above 20 is an ArgumentError that names it", "[integrate][fast]") {
   fetire::test::RandomSystem system(4, 1);
   fetire::integrate::GeneralizedAlphaOptions o;
   o.anderson_depth = -1;

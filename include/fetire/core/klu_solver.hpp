@@ -37,8 +37,9 @@
 ///
 /// Not included by fetire/core.hpp: it needs SuiteSparse (libklu, linked into fetire::fetire
 /// through SUNDIALS' KLU target, cmake/fetireDependencies.cmake). Used by
-/// integrate/generalized_alpha.hpp; docs/theory/integrators.md compares it with Eigen's
-/// SparseLU on the tire's pattern.
+/// integrate/generalized_alpha.hpp, and for its ordering (`use_automatic_ordering`) by the
+/// SUNDIALS solvers' KLU (integrate/sundials_common.hpp, solve/kinsol.hpp);
+/// docs/theory/integrators.md compares it with Eigen's SparseLU on the tire's pattern.
 
 #include <algorithm>
 #include <cmath>
