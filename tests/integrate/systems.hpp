@@ -2,8 +2,9 @@
 // Small second-order systems with known answers for the integrator tests
 // (integrate/second_order_system.hpp): a fixed-free chain of masses and springs with
 // stiffness-proportional damping D = beta K, a pendulum (nonlinear, one angle), a chain that
-// fails from some time on, and a small system with unsymmetric random matrices for checks of
-// the linear algebra; and the helpers the integrator tests share (tolerances, the error
+// fails from some time on, a small system with unsymmetric random matrices for checks of
+// the linear algebra, and a chain under a moving stiff patch (the rolling tire's trouble in
+// miniature, with and without its local Jacobian change); and the helpers the integrator tests share (tolerances, the error
 // against the chain's exact free vibration, the measured period of an oscillation).
 
 #include <algorithm>
@@ -304,5 +305,76 @@ double measured_period(I& integrator, double t_end) {
   REQUIRE(crossings.size() >= 2);
   return (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
 }
+
+/// A miniature of the rolling tire's trouble: a chain of 60 unit masses between fixed ends
+/// (springs 1e4 N/m) over a stiff one-sided foundation (1e6 N/m per mass) that pushes them up
+/// where a parabolic bump, 5 masses wide and 10 mm high, is above them; the bump moves along
+/// the chain at 200 masses per second, so masses enter and leave the "patch" every step.
+///     F_i = q_ddot_i + k (2 q_i - q_{i-1} - q_{i+1}) - k_c max(0, w(i - c(t)) - q_i)
+class MovingPatchChain {
+public:
+  MovingPatchChain() : residual_(Eigen::VectorXd::Zero(n_)), foundation_(Eigen::VectorXd::Zero(n_)) {
+    std::vector<Eigen::Triplet<double, int>> pattern;
+    for (int i = 0; i < n_; ++i)
+      for (int j = std::max(0, i - 1); j <= std::min(n_ - 1, i + 1); ++j) pattern.emplace_back(i, j, 0.0);
+    SparseMatrix zero(n_, n_);
+    zero.setFromTriplets(pattern.begin(), pattern.end());
+    zero.makeCompressed();
+    mass_ = damping_ = jacobian_q_ = zero;
+    for (int i = 0; i < n_; ++i) mass_.coeffRef(i, i) = 1.0;
+  }
+  Eigen::Index size() const { return n_; }
+  void evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, const Eigen::VectorXd& q_ddot,
+                bool jacobians) {
+    for (int i = 0; i < n_; ++i) {
+      const double left = i > 0 ? q[i - 1] : 0.0, right = i + 1 < n_ ? q[i + 1] : 0.0;
+      const double penetration = bump(t, i) - q[i];
+      residual_[i] = q_ddot[i] + k_ * (2.0 * q[i] - left - right) - (penetration > 0.0 ? k_contact_ * penetration : 0.0);
+      if (!jacobians) continue;
+      foundation_[i] = penetration > 0.0 ? k_contact_ : 0.0;
+      jacobian_q_.coeffRef(i, i) = 2.0 * k_ + foundation_[i];
+      if (i > 0) jacobian_q_.coeffRef(i, i - 1) = -k_;
+      if (i + 1 < n_) jacobian_q_.coeffRef(i, i + 1) = -k_;
+    }
+  }
+  const Eigen::VectorXd& residual() const { return residual_; }
+  const SparseMatrix& jacobian_q() const { return jacobian_q_; }
+  const SparseMatrix& jacobian_qdot() const { return damping_; }
+  const SparseMatrix& mass() const { return mass_; }
+  void accept_step(double, const Eigen::VectorXd&, const Eigen::VectorXd&) {}
+  bool coordinate_is_angle(Eigen::Index) const { return false; }
+
+protected:
+  double bump(double t, int i) const {
+    const double s = (i - (10.0 + 200.0 * t)) / 5.0;
+    return std::abs(s) < 1.0 ? 0.01 * (1.0 - s * s) : -1.0;
+  }
+  static constexpr int n_ = 60;
+  double k_ = 1e4, k_contact_ = 1e6;
+  SparseMatrix mass_, damping_, jacobian_q_;
+  Eigen::VectorXd residual_;
+  Eigen::VectorXd foundation_;  ///< the foundation's stiffness per mass at the last evaluation with Jacobians
+};
+
+/// MovingPatchChain as an integrate::LocalJacobianSystem: its local change is the
+/// foundation's, on the diagonal (the springs are linear), since the last evaluation with
+/// Jacobians; only the masses the bump enters or leaves have one.
+class LocalMovingPatchChain : public MovingPatchChain {
+public:
+  LocalMovingPatchChain() : zero_(mass_), change_(mass_) { zero_.coeffs().setZero(); }
+  void evaluate_local_change(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+    change_.coeffs().setZero();
+    for (int i = 0; i < n_; ++i)
+      change_.coeffRef(i, i) = (bump(t, i) - q[i] > 0.0 ? k_contact_ : 0.0) - foundation_[i];
+    ++local_evaluations;
+  }
+  const SparseMatrix& local_mass_change() const { return zero_; }
+  const SparseMatrix& local_jacobian_qdot_change() const { return zero_; }
+  const SparseMatrix& local_jacobian_q_change() const { return change_; }
+  int local_evaluations = 0;
+
+private:
+  SparseMatrix zero_, change_;
+};
 
 } // namespace fetire::test

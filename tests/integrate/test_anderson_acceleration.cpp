@@ -19,6 +19,7 @@ namespace {
 
 using fetire::integrate::AndersonAcceleration;
 using fetire::integrate::SparseMatrix;
+using fetire::test::MovingPatchChain;
 
 /// Error after `iterations` of x <- x + f, f = P^-1 (b - A x) from x = 0, accelerated or not.
 double iteration_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& stale, const Eigen::VectorXd& b, int depth,
@@ -35,51 +36,6 @@ double iteration_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& stale, c
   }
   return (x - exact).norm() / exact.norm();
 }
-
-/// A miniature of the rolling tire's trouble: a chain of 60 unit masses between fixed ends
-/// (springs 1e4 N/m) over a stiff one-sided foundation (1e6 N/m per mass) that pushes them up
-/// where a parabolic bump, 5 masses wide and 10 mm high, is above them; the bump moves along
-/// the chain at 200 masses per second, so masses enter and leave the "patch" every step.
-///     F_i = q_ddot_i + k (2 q_i - q_{i-1} - q_{i+1}) - k_c max(0, w(i - c(t)) - q_i)
-class MovingPatchChain {
-public:
-  MovingPatchChain() : residual_(Eigen::VectorXd::Zero(n_)) {
-    std::vector<Eigen::Triplet<double, int>> pattern;
-    for (int i = 0; i < n_; ++i)
-      for (int j = std::max(0, i - 1); j <= std::min(n_ - 1, i + 1); ++j) pattern.emplace_back(i, j, 0.0);
-    SparseMatrix zero(n_, n_);
-    zero.setFromTriplets(pattern.begin(), pattern.end());
-    zero.makeCompressed();
-    mass_ = damping_ = jacobian_q_ = zero;
-    for (int i = 0; i < n_; ++i) mass_.coeffRef(i, i) = 1.0;
-  }
-  Eigen::Index size() const { return n_; }
-  void evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, const Eigen::VectorXd& q_ddot, bool) {
-    const double centre = 10.0 + 200.0 * t;
-    for (int i = 0; i < n_; ++i) {
-      const double left = i > 0 ? q[i - 1] : 0.0, right = i + 1 < n_ ? q[i + 1] : 0.0;
-      const double s = (i - centre) / 5.0;
-      const double bump = std::abs(s) < 1.0 ? 0.01 * (1.0 - s * s) : -1.0;
-      const bool touching = bump - q[i] > 0.0;
-      residual_[i] = q_ddot[i] + k_ * (2.0 * q[i] - left - right) - (touching ? k_contact_ * (bump - q[i]) : 0.0);
-      jacobian_q_.coeffRef(i, i) = 2.0 * k_ + (touching ? k_contact_ : 0.0);
-      if (i > 0) jacobian_q_.coeffRef(i, i - 1) = -k_;
-      if (i + 1 < n_) jacobian_q_.coeffRef(i, i + 1) = -k_;
-    }
-  }
-  const Eigen::VectorXd& residual() const { return residual_; }
-  const SparseMatrix& jacobian_q() const { return jacobian_q_; }
-  const SparseMatrix& jacobian_qdot() const { return damping_; }
-  const SparseMatrix& mass() const { return mass_; }
-  void accept_step(double, const Eigen::VectorXd&, const Eigen::VectorXd&) {}
-  bool coordinate_is_angle(Eigen::Index) const { return false; }
-
-private:
-  static constexpr int n_ = 60;
-  double k_ = 1e4, k_contact_ = 1e6;
-  SparseMatrix mass_, damping_, jacobian_q_;
-  Eigen::VectorXd residual_;
-};
 
 } // namespace
 

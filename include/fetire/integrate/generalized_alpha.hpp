@@ -106,6 +106,13 @@ struct GeneralizedAlphaOptions {
   /// few slow error components a stale matrix leaves (a contact patch that moved) at no extra
   /// residual; docs/theory/integrators.md "Anderson acceleration".
   int anderson_depth = 0;
+  /// Local correction of a kept Newton matrix, for a LocalJacobianSystem (0: off). At each
+  /// step with a kept matrix S the system's local change of its Jacobians since S was made (the
+  /// tire's: its elements near the road) is evaluated at the predictor; the coordinates B of the
+  /// entries where it changed S by more than this fraction of sqrt(|S_ii S_jj|) get a second
+  /// solve with the updated matrix restricted to B after each solve with S;
+  /// docs/theory/integrators.md "Local correction".
+  double local_correction_threshold = 0.0;
   double safety = 0.9;               ///< adaptive: new step = safety * h * error^(-1/3)
   double max_step_growth = 2.0;      ///< adaptive: largest growth factor after a step
   double min_step_growth = 1.2;      ///< adaptive: smaller growth is not taken (keeps the factorisation valid)
@@ -240,6 +247,11 @@ private:
                      "refactor_convergence_rate", o.refactor_convergence_rate, "in (0, 1)");
     require_argument(o.anderson_depth >= 0 && o.anderson_depth <= 20, "anderson_depth", o.anderson_depth,
                      "in [0, 20]");
+    require_argument(o.local_correction_threshold >= 0.0 && std::isfinite(o.local_correction_threshold),
+                     "local_correction_threshold", o.local_correction_threshold, ">= 0 (0: off)");
+    if constexpr (!LocalJacobianSystem<System>)
+      require_argument(o.local_correction_threshold == 0.0, "local_correction_threshold", o.local_correction_threshold,
+                       "0: the system has no local Jacobians (integrate/second_order_system.hpp, LocalJacobianSystem)");
     require_argument(o.safety > 0.0 && o.safety <= 1.0, "safety", o.safety, "in (0, 1]");
     require_argument(o.max_step_growth >= o.min_step_growth && o.min_step_growth >= 1.0, "min_step_growth",
                      o.min_step_growth, "in [1, max_step_growth]");
@@ -342,6 +354,7 @@ private:
     double* s = newton_.valuePtr();
     for (Eigen::Index i = 0; i < newton_.nonZeros(); ++i) s[i] = m[i] + c_v * d[i] + c_q * k[i];
     factorization_valid_ = false;
+    local_ready_ = false;  // a block corrects the matrix it was made for
     if (!Eigen::Map<const Eigen::VectorXd>(s, newton_.nonZeros()).allFinite()) {
       cause = "the Jacobian is not finite";
       return false;
@@ -353,11 +366,94 @@ private:
       return false;
     }
     factorization_valid_ = true;
+    if (options_.local_correction_threshold > 0.0) newton_diagonal_ = newton_.diagonal().cwiseAbs();
     factorization_step_ = h;
     steps_since_factorization_ = 0;
     rate_factor_ = 20.0;  // unknown rate for a new matrix (as IDA)
     rate_step_ = h;
     return true;
+  }
+
+  /// At the start of a step with the kept matrix S: the change E = dM + c_v dD + c_q dK of the
+  /// Newton matrix since S was made (the system's local change, at the predictor); B, the
+  /// coordinates of its entries above threshold * sqrt(|S_ii S_jj|); and (S + E) restricted to
+  /// B, factorised.
+  void prepare_local_correction(double t, double c_v, double c_q) {
+    if constexpr (LocalJacobianSystem<System>) {
+      if (options_.local_correction_threshold == 0.0 || !factorization_valid_) return;
+      try {
+        system_.evaluate_local_change(t, q_hat_, v_hat_, q_ddot_);
+      } catch (const NumericalError&) {
+        return;  // no correction: the step goes on with the kept matrix alone
+      }
+      const SparseMatrix& mass = system_.local_mass_change();
+      const SparseMatrix& damping = system_.local_jacobian_qdot_change();
+      const SparseMatrix& stiffness = system_.local_jacobian_q_change();
+      check_pattern(mass, "local_mass_change()");
+      check_pattern(damping, "local_jacobian_qdot_change()");
+      check_pattern(stiffness, "local_jacobian_q_change()");
+      const double tau = options_.local_correction_threshold;
+      const int* column_starts = newton_.outerIndexPtr();
+      const int* rows = newton_.innerIndexPtr();
+      std::vector<Eigen::Triplet<double, int>> change;
+      std::vector<char> in_block(static_cast<std::size_t>(n_), 0);
+      for (int column = 0; column < static_cast<int>(n_); ++column)
+        for (int at = column_starts[column]; at < column_starts[column + 1]; ++at) {
+          const double e = mass.valuePtr()[at] + c_v * damping.valuePtr()[at] + c_q * stiffness.valuePtr()[at];
+          if (e == 0.0) continue;
+          const int row = rows[at];
+          change.emplace_back(row, column, e);
+          if (std::abs(e) > tau * std::sqrt(newton_diagonal_[row] * newton_diagonal_[column]))
+            in_block[static_cast<std::size_t>(row)] = in_block[static_cast<std::size_t>(column)] = 1;
+        }
+      local_change_.resize(n_, n_);
+      local_change_.setFromTriplets(change.begin(), change.end());
+      local_coordinates_.clear();
+      std::vector<int> block_index(static_cast<std::size_t>(n_), -1);
+      for (int k = 0; k < static_cast<int>(n_); ++k)
+        if (in_block[static_cast<std::size_t>(k)]) {
+          block_index[static_cast<std::size_t>(k)] = static_cast<int>(local_coordinates_.size());
+          local_coordinates_.push_back(k);
+        }
+      if (local_coordinates_.empty()) return;
+      // (S + E)_BB: S's entries in B x B plus E's there.
+      std::vector<Eigen::Triplet<double, int>> block;
+      for (int column : local_coordinates_)
+        for (int at = column_starts[column]; at < column_starts[column + 1]; ++at) {
+          const int row = rows[at];
+          if (block_index[static_cast<std::size_t>(row)] >= 0)
+            block.emplace_back(block_index[static_cast<std::size_t>(row)], block_index[static_cast<std::size_t>(column)],
+                               newton_.valuePtr()[at]);
+        }
+      for (const auto& entry : change)
+        if (block_index[static_cast<std::size_t>(entry.row())] >= 0 && block_index[static_cast<std::size_t>(entry.col())] >= 0)
+          block.emplace_back(block_index[static_cast<std::size_t>(entry.row())],
+                             block_index[static_cast<std::size_t>(entry.col())], entry.value());
+      const auto size = static_cast<Eigen::Index>(local_coordinates_.size());
+      SparseMatrix block_matrix(size, size);
+      block_matrix.setFromTriplets(block.begin(), block.end());  // sums S's and E's entries
+      block_matrix.makeCompressed();
+      local_solver_ = KluSolver(KluOrdering::amd);
+      local_solver_.analyze(block_matrix);
+      local_ready_ = local_solver_.factorize(block_matrix);  // singular: no correction this step
+      ++statistics_.local_factorizations;
+      statistics_.local_coordinates += size;
+    } else {
+      (void)t, (void)c_v, (void)c_q;
+    }
+  }
+
+  /// delta = S^-1 r is corrected on B towards (S + E)^-1 r: the remaining residual of the
+  /// updated matrix, r - (S + E) delta = -E delta, solved with (S + E)_BB and added on B
+  /// (a multiplicative two-level step).
+  void correct_locally() {
+    local_residual_ = local_change_ * delta_;
+    local_rhs_.resize(static_cast<Eigen::Index>(local_coordinates_.size()));
+    for (std::size_t k = 0; k < local_coordinates_.size(); ++k)
+      local_rhs_[static_cast<Eigen::Index>(k)] = -local_residual_[local_coordinates_[k]];
+    local_solver_.solve(local_rhs_);
+    for (std::size_t k = 0; k < local_coordinates_.size(); ++k)
+      delta_[local_coordinates_[k]] += local_rhs_[static_cast<Eigen::Index>(k)];
   }
 
   /// One attempt at a step of size h; on success q_new_, v_new_, a_new_ hold the solution.
@@ -377,6 +473,8 @@ private:
                     steps_since_factorization_ >= options_.keep_decomposition_steps ||
                     std::abs(h / factorization_step_ - 1.0) > options_.refactor_step_change;
     if (h != rate_step_) rate_factor_ = 20.0;  // the last rate was measured at another step size
+    local_ready_ = false;
+    if (!refactor) prepare_local_correction(t_new, c_v, c_q);
     for (bool restarted = false;; restarted = true) {  // once more from the predictor with a new matrix
       bool fresh = false;  // a factorisation was made in this attempt
       anderson_.clear();
@@ -393,6 +491,9 @@ private:
         try {
           system_.evaluate(t_new, q_new_, v_new_, a_new_, with_jacobians);
         } catch (const NumericalError& e) {
+          // A failed evaluation with Jacobians may have left the system's stored ones half new:
+          // the kept matrix no longer matches them (the local correction's reference).
+          if (with_jacobians) factorization_valid_ = false;
           cause = std::string("system evaluation failed: ") + e.what();
           return false;
         }
@@ -411,6 +512,7 @@ private:
         }
         delta_ = residual;
         solver_.solve(delta_);
+        if (local_ready_) correct_locally();
         update_ = -delta_;
         if (options_.anderson_depth > 0) anderson_.accelerate(a_new_, weight_, update_);
         a_new_ += update_;
@@ -488,6 +590,13 @@ private:
   AndersonAcceleration anderson_;
   SparseMatrix newton_;
   KluSolver solver_;  // M for the initial accelerations, then the Newton matrices
+  // Local correction (prepare_local_correction): |diag S| of the factorised matrix, the change
+  // E, the block B and its solver.
+  Eigen::VectorXd newton_diagonal_, local_residual_, local_rhs_;
+  SparseMatrix local_change_;
+  std::vector<int> local_coordinates_;
+  KluSolver local_solver_{KluOrdering::amd};
+  bool local_ready_ = false;
   bool pattern_ready_ = false, factorization_valid_ = false;
   double factorization_step_ = 0.0, rate_factor_ = 20.0, rate_step_ = 0.0, last_error_norm_ = 0.0;
   int steps_since_factorization_ = 0;

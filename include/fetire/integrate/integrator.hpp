@@ -36,6 +36,8 @@ struct IntegratorStatistics {
   long long jacobian_evaluations = 0;  ///< system.evaluate calls with Jacobians
   long long factorizations = 0;        ///< sparse LU factorizations of the Newton matrix
   long long newton_iterations = 0;
+  long long local_factorizations = 0;  ///< generalized-alpha's local correction: factorisations of the corrected block
+  long long local_coordinates = 0;     ///< the sum of those blocks' sizes (mean = / local_factorizations)
   double last_step = 0.0;              ///< size of the last accepted step, s
 };
 

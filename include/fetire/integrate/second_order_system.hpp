@@ -17,6 +17,7 @@
 /// | `s.accept_step(t, q, q_dot)` | called once per accepted step, after it: history state (e.g. bristle stick anchors) advances here and only here |
 /// | `s.coordinate_is_angle(k)` | true for rotational coordinates (rad), whose tolerances are scaled by the "accuracy weight for rotational DOFs" (33.3.4) |
 /// | optional: `s.evaluate_with_mass(t, q, q_dot, q_ddot)` | F and M only (not dF/dq, dF/dq_dot): used when present by integrators that need M at every right-hand side (CVODE's ODE form) |
+/// | optional: `s.evaluate_local_change(t, q, q_dot, q_ddot)`, `s.local_mass_change()`, `s.local_jacobian_qdot_change()`, `s.local_jacobian_q_change()` | the change of M, dF/dq_dot and dF/dq since the last `evaluate` with Jacobians, on the part of the system where they change fast (the tire: its elements near the road, where the contact patch moves through the mesh), zero elsewhere, in the pattern of jacobian_q(): used when present by generalized-alpha's local correction of a kept Newton matrix (LocalJacobianSystem) |
 ///
 /// `evaluate` may throw fetire::NumericalError for a state it cannot evaluate (an element
 /// frame that does not converge); integrators treat that as a failed step attempt (shorter
@@ -44,5 +45,16 @@ concept SecondOrderSystem = requires(S& s, const S& cs, double t, const Eigen::V
   s.accept_step(t, v, v);
   { cs.coordinate_is_angle(k) } -> std::convertible_to<bool>;
 };
+
+/// A SecondOrderSystem that can evaluate the local change of its Jacobians since the last
+/// evaluation with Jacobians (see the table above).
+template <typename S>
+concept LocalJacobianSystem =
+    SecondOrderSystem<S> && requires(S& s, const S& cs, double t, const Eigen::VectorXd& v) {
+      s.evaluate_local_change(t, v, v, v);
+      { cs.local_mass_change() } -> std::convertible_to<const SparseMatrix&>;
+      { cs.local_jacobian_qdot_change() } -> std::convertible_to<const SparseMatrix&>;
+      { cs.local_jacobian_q_change() } -> std::convertible_to<const SparseMatrix&>;
+    };
 
 } // namespace fetire::integrate
