@@ -49,6 +49,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 bool friction_on = true;  // --no-friction: normal contact only (where Newton's trouble comes from)
+double local_region_distance = 0.03;  // --local-region: TireSystem::local_region_distance, m
 
 Law road_law(const TireDescription& tire) {
   Law law = contact::brush_stribeck_from(tire.contact);
@@ -66,6 +67,9 @@ void print_run(const char* what, const System& system, double duration, double w
               "factorizations  | N %7.1f N  Fx %7.1f N  %4zu bristles in contact\n",
               what, static_cast<long>(system.size()), wall / duration, s.steps, s.newton_iterations,
               s.jacobian_evaluations, s.factorizations, totals.normal_force, totals.force.x(), totals.bristles_in_contact);
+  if (s.local_factorizations > 0)
+    std::printf("  local correction: %lld blocks, mean size %.0f coordinates\n", s.local_factorizations,
+                static_cast<double>(s.local_coordinates) / static_cast<double>(s.local_factorizations));
 }
 
 /// What the rolling runs report besides the statistics: means over the second half of the
@@ -88,6 +92,7 @@ void free_rolling(const TireDescription& tire, unsigned threads, double duration
   const double radius = 0.5 * tire.tread.overall_diameter, load = 3000.0, speed = 10.0;
   road::Ground ground = road::fixed_ground(std::make_shared<road::FlatRoad>(-radius + 1e-3));
   System system(model, data, RimSupport::free_rolling(zero_pose(), -load), contact_model, contact_data, ground);
+  system.local_region_distance = local_region_distance;
   const StaticEquilibriumResult rest = static_equilibrium(system, system.system_coordinates(inflated.q));
   system.accept_step(0.0, rest.q, VectorX::Zero(rest.q.size()));
   ground.velocity = Vector3(-speed, 0.0, 0.0);  // the rig's Ground pulled backwards: the wheel rolls forward
@@ -196,6 +201,16 @@ int main(int argc, char** argv) {
   app.add_option("--anderson", alpha.anderson_depth,
                  "generalized-alpha: Anderson acceleration depth of the kept-matrix iteration (0: off)")
       ->capture_default_str();
+  app.add_option("--local-threshold", alpha.local_correction_threshold,
+                 "generalized-alpha: local correction of the kept matrix where the contact changed it by more than "
+                 "this fraction of its diagonal (0: off)")
+      ->capture_default_str();
+  app.add_option("--local-region", local_region_distance,
+                 "local correction: elements within this distance of the road (plus their bristles' reach), m")
+      ->capture_default_str();
+  std::size_t segments = 0, sections = 0;
+  app.add_option("--n-s", segments, "rolling and drop: profile segments n_s (default: the tire file's)");
+  app.add_option("--n-alpha", sections, "rolling and drop: sections n_alpha (default: the tire file's)");
   app.add_option("--rtol", alpha.relative_tolerance, "generalized-alpha relative tolerance")->capture_default_str();
   app.add_option("--atol", alpha.absolute_tolerance, "generalized-alpha absolute tolerance, m")->capture_default_str();
   app.add_option("--rotational-weight", alpha.rotational_accuracy_weight, "accuracy weight of angles (33.3.4)")
@@ -207,7 +222,9 @@ int main(int argc, char** argv) {
   app.add_option("--dump", dump_path, "only write the Newton matrix of the pressed tire (Matrix Market) and stop");
   CLI11_PARSE(app, argc, argv);
 
-  const TireDescription tire = io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json");
+  TireDescription tire = io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json");
+  if (segments > 0) tire.mesh.segments = segments;
+  if (sections > 0) tire.mesh.sections = sections;
   if (!dump_path.empty()) {
     dump_newton_matrix(tire, dump_path.c_str());
     return 0;
@@ -215,8 +232,9 @@ int main(int argc, char** argv) {
   std::printf("bundled tire %s, mesh %zu x %zu; compiled for %s\n", tire.name.c_str(), tire.mesh.segments,
               tire.mesh.sections, fetire::bench::instruction_set());
   char setting[128];
-  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f anderson %d", alpha.step,
-                alpha.keep_decomposition_steps, alpha.refactor_convergence_rate, alpha.anderson_depth);
+  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f anderson %d local %.2g", alpha.step,
+                alpha.keep_decomposition_steps, alpha.refactor_convergence_rate, alpha.anderson_depth,
+                alpha.local_correction_threshold);
   integrate::GeneralizedAlphaOptions renew = alpha;
   renew.keep_decomposition_steps = 1;
   integrate::IdaOptions ida;

@@ -263,6 +263,10 @@ int main(int argc, char** argv) {
   rig->add_option("--keep-steps", rig_command.keep_steps, "a Newton factorisation is kept up to this many steps")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
+  rig->add_option("--local-correction", rig_command.local_correction,
+                  "generalized-alpha: correct a kept Newton matrix near the road where it changed by more than this "
+                  "fraction of its diagonal (0: off)")
+      ->capture_default_str();
   rig->add_option("--n-s", rig_command.segments, "profile segments n_s (default: the tire file's)")
       ->check(CLI::Range(1, 10000));
   rig->add_option("--n-alpha", rig_command.sections, "sections round the wheel n_alpha (default: the tire file's)")

@@ -98,6 +98,7 @@ rig::SeriesOptions series_options(const RigCommand& c) {
   o.integrator.step = c.step;
   o.integrator.rho_infinity = c.rho_infinity;
   o.integrator.keep_decomposition_steps = c.keep_steps;
+  o.integrator.local_correction_threshold = c.local_correction;
   o.turn.integrator = o.integrator;
   return o;
 }
@@ -154,6 +155,7 @@ std::optional<rig::HubCoupling> hub_coupling(const RigCommand& c) {
          close(a.statics.yaw, b.statics.yaw) && a.statics.load_step == b.statics.load_step &&
          a.integrator.step == b.integrator.step && a.integrator.rho_infinity == b.integrator.rho_infinity &&
          a.integrator.keep_decomposition_steps == b.integrator.keep_decomposition_steps &&
+         a.integrator.local_correction_threshold == b.integrator.local_correction_threshold &&
          a.turn.integrator.step == b.turn.integrator.step;
 }
 
@@ -191,6 +193,8 @@ void check_command(const RigCommand& c) {
   require_argument(std::isfinite(c.step) && c.step > 0.0, "--step [s]", c.step, "> 0");
   require_argument(c.rho_infinity >= 0.0 && c.rho_infinity <= 1.0, "--rho-infinity", c.rho_infinity, "in [0, 1]");
   require_argument(c.keep_steps >= 0, "--keep-steps", c.keep_steps, ">= 0");
+  require_argument(std::isfinite(c.local_correction) && c.local_correction >= 0.0, "--local-correction",
+                   c.local_correction, ">= 0 (0: off)");
 }
 
 /// The first setting in which a resumed file differs from the command, as a sentence; empty
@@ -254,6 +258,8 @@ std::string first_difference(const io::RigResultInfo& file, const rig::SeriesOpt
       differ("--step", was.integrator.step, now.integrator.step, 1.0, " s") ||
       differ("--rho-infinity", was.integrator.rho_infinity, now.integrator.rho_infinity, 1.0, "") ||
       differ("--keep-steps", was.integrator.keep_decomposition_steps, now.integrator.keep_decomposition_steps, 1.0, "") ||
+      differ("--local-correction", was.integrator.local_correction_threshold,
+             now.integrator.local_correction_threshold, 1.0, "") ||
       differ("--step (standing turn)", was.turn.integrator.step, now.turn.integrator.step, 1.0, " s") ||
       differ("--rho-infinity (standing turn)", was.turn.integrator.rho_infinity, now.turn.integrator.rho_infinity, 1.0,
              "") ||

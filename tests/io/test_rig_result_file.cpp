@@ -137,6 +137,7 @@ io::RigResultInfo sample_info() {
   o.integrator.step = 4e-4;
   o.integrator.rho_infinity = 0.7;
   o.integrator.keep_decomposition_steps = 5;
+  o.integrator.local_correction_threshold = 0.02;
   o.statics.shift = 2e-3;
   o.statics.yaw = 0.01;
   o.statics.load_step = 0.1;
@@ -243,6 +244,7 @@ TEST_CASE("rig result file: every field of a series and its settings survives wr
     CHECK(a.step == a0.step);
     CHECK(a.rho_infinity == a0.rho_infinity);
     CHECK(a.keep_decomposition_steps == a0.keep_decomposition_steps);
+    CHECK(a.local_correction_threshold == a0.local_correction_threshold);
   }
   CHECK(o.statics.shift == same(o0.statics.shift));
   CHECK(o.statics.yaw == same(o0.statics.yaw));

@@ -264,6 +264,13 @@ public:
     return loaded;
   }
 
+  /// True if the box of an element's node positions x (inertial, 12 entries), grown by
+  /// `distance` (m) plus 1.5 times its longest bristle, reaches the road: the elements whose
+  /// state the contact patch changes (the local correction's region, tire/tire_system.hpp).
+  bool near_road(std::size_t e, const Eigen::Matrix<double, 12, 1>& x, double distance) const {
+    return may_touch(element_reach_[e] + distance / 1.5, x);
+  }
+
 private:
   /// False if the element's bristles cannot reach the road: the box of its nodes grown by
   /// its longest bristle (reach, m) is clear of the road.

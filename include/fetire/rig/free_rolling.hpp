@@ -28,7 +28,11 @@ namespace fetire::rig {
 /// against 2e-4 s changes the rolling radius by 0.3 mm in 322 at 10 m/s), the kept matrix's
 /// iteration accelerated (Anderson, depth 4) and renewed only when it contracts slower than
 /// 0.6: half the factorisations of the plain iteration on the rolling tire, the same results
-/// to 0.3 % in Fx and 1e-5 in the spin rate.
+/// to 0.3 % in Fx and 1e-5 in the spin rate. The local correction of the kept matrix
+/// (local_correction_threshold) is off: it makes free rolling 1.3-1.5 times faster (0.01: half
+/// the factorisations, a quarter to a half fewer iterations), but the whole rig series on the
+/// 12 x 60 mesh took 173 s with it against 145 s without (docs/benchmarks.md, "local
+/// correction"); `fetire rig --local-correction 0.01` turns it on.
 inline integrate::GeneralizedAlphaOptions rolling_integrator() {
   integrate::GeneralizedAlphaOptions alpha;
   alpha.rho_infinity = 0.8;

@@ -173,6 +173,23 @@ public:
         }
       }
   }
+  /// The wheel's local change of its Jacobians (tire::TireSystem::evaluate_local_change) in
+  /// the system's pattern; the bushing's and the hub's rows change by nothing there (they are
+  /// renewed with the full Jacobians).
+  void evaluate_local_change(double t, const VectorX& q, const VectorX& q_dot, const VectorX& q_ddot) {
+    wheel_.evaluate_local_change(t, q.head(wheel_size_), q_dot.head(wheel_size_), q_ddot.head(wheel_size_));
+    if (local_mass_change_.nonZeros() != mass_.nonZeros()) {
+      local_mass_change_ = mass_;
+      local_jacobian_qdot_change_ = mass_;
+      local_jacobian_q_change_ = mass_;
+    }
+    copy_wheel(wheel_.local_mass_change(), local_mass_change_);
+    copy_wheel(wheel_.local_jacobian_qdot_change(), local_jacobian_qdot_change_);
+    copy_wheel(wheel_.local_jacobian_q_change(), local_jacobian_q_change_);
+  }
+  const SparseMatrix& local_mass_change() const { return local_mass_change_; }
+  const SparseMatrix& local_jacobian_qdot_change() const { return local_jacobian_qdot_change_; }
+  const SparseMatrix& local_jacobian_q_change() const { return local_jacobian_q_change_; }
   const VectorX& residual() const { return residual_; }
   const SparseMatrix& jacobian_q() const { return jacobian_q_; }
   const SparseMatrix& jacobian_qdot() const { return jacobian_qdot_; }
@@ -291,6 +308,7 @@ private:
   Eigen::Matrix<double, 6, 1> hub_q_, hub_q_dot_, hub_q_ddot_;
   VectorX residual_;
   SparseMatrix jacobian_q_, jacobian_qdot_, mass_;
+  SparseMatrix local_mass_change_, local_jacobian_qdot_change_, local_jacobian_q_change_;  ///< evaluate_local_change
   std::vector<int> wheel_entry_;            ///< value index in the system's pattern of each wheel entry
   std::array<std::array<int, 12>, 12> block_entry_{};  ///< value index of each body-coordinate pair, -1 if held
 };

@@ -59,6 +59,19 @@ public:
     return visit([](const auto& s) -> const SparseMatrix& { return s.jacobian_qdot(); });
   }
   const SparseMatrix& mass() const { return visit([](const auto& s) -> const SparseMatrix& { return s.mass(); }); }
+  /// The local change of the Jacobians (integrate::LocalJacobianSystem): the elements near the road.
+  void evaluate_local_change(double t, const VectorX& q, const VectorX& q_dot, const VectorX& q_ddot) {
+    visit([&](auto& s) { s.evaluate_local_change(t, q, q_dot, q_ddot); });
+  }
+  const SparseMatrix& local_mass_change() const {
+    return visit([](const auto& s) -> const SparseMatrix& { return s.local_mass_change(); });
+  }
+  const SparseMatrix& local_jacobian_qdot_change() const {
+    return visit([](const auto& s) -> const SparseMatrix& { return s.local_jacobian_qdot_change(); });
+  }
+  const SparseMatrix& local_jacobian_q_change() const {
+    return visit([](const auto& s) -> const SparseMatrix& { return s.local_jacobian_q_change(); });
+  }
   void accept_step(double t, const VectorX& q, const VectorX& q_dot) {
     visit([&](auto& s) { s.accept_step(t, q, q_dot); });
   }

@@ -26,7 +26,9 @@
 /// Elements and nodes are evaluated on data.threads threads into per-item storage and
 /// summed in a fixed order, so results do not depend on the thread count.
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "fetire/core/error.hpp"
 #include "fetire/core/parallel.hpp"
@@ -44,6 +46,50 @@ enum class Evaluate {
   residual_and_mass,      ///< F and M (no element tangents: what an ODE-form integrator needs per step)
   residual_and_jacobians  ///< F, dF/dq, dF/dq_dot and M
 };
+
+namespace detail {
+
+/// An element's generalised blocks (33.4) through the node map J of its four nodes and the
+/// rim (24 x 30): mass = J^T M_k J; when `jacobians`, also damping = J^T (dk/dz_dot J +
+/// M_k dz_ddot/dx_dot) and stiffness = J^T (dk/dz J + dk/dz_dot dz_dot/dx + M_k dz_ddot/dx),
+/// an external load's derivatives (if `load`) taken from dk/dz and dk/dz_dot on the node positions.
+template <typename ElementData>
+void element_blocks(const ElementData& element_data, const std::array<const NodeMotion*, 4>& motions,
+                    const ElementLoad* load, bool jacobians, Matrix30& mass, Matrix30& damping, Matrix30& stiffness) {
+  Matrix24x30 map = Matrix24x30::Zero(), velocity_q = Matrix24x30::Zero(), acceleration_q = Matrix24x30::Zero(),
+              acceleration_qdot = Matrix24x30::Zero();
+  for (int a = 0; a < 4; ++a) {
+    const NodeMotion& motion = *motions[a];
+    auto place = [a](Matrix24x30& target, const Matrix6x12& node_block) {
+      target.block<6, 6>(6 * a, 6 * a) = node_block.leftCols<6>();
+      target.block<6, 6>(6 * a, 24) = node_block.rightCols<6>();
+    };
+    place(map, motion.jacobian);
+    if (!jacobians) continue;
+    place(velocity_q, motion.velocity_q);
+    place(acceleration_q, motion.acceleration_q);
+    place(acceleration_qdot, motion.acceleration_qdot);
+  }
+  const Matrix24x30 mass_map = element_data.mass * map;
+  mass = map.transpose() * mass_map;
+  if (!jacobians) return;
+  if (load == nullptr) {
+    damping = map.transpose() * (element_data.force_qdot * map + element_data.mass * acceleration_qdot);
+    stiffness = map.transpose() * (element_data.force_q * map + element_data.force_qdot * velocity_q +
+                                   element_data.mass * acceleration_q);
+    return;
+  }
+  element::Matrix24x24 force_z = element_data.force_q, force_zdot = element_data.force_qdot;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) {
+      force_z.block<3, 3>(6 * a, 6 * b) -= load->force_position.block<3, 3>(3 * a, 3 * b);
+      force_zdot.block<3, 3>(6 * a, 6 * b) -= load->force_velocity.block<3, 3>(3 * a, 3 * b);
+    }
+  damping = map.transpose() * (force_zdot * map + element_data.mass * acceleration_qdot);
+  stiffness = map.transpose() * (force_z * map + force_zdot * velocity_q + element_data.mass * acceleration_q);
+}
+
+} // namespace detail
 
 /// Evaluates the wheel's equations at (q, q_dot, q_ddot) into data.residual and, as asked,
 /// data.mass alone or data.jacobian_q, data.jacobian_qdot and data.mass; also the energies.
@@ -109,40 +155,11 @@ void evaluate_tire(const TireModel<E>& model, TireData<E>& data, const VectorX& 
         for (int a = 0; a < 4; ++a) element_force.segment<3>(6 * a) -= load.force.segment<3>(3 * a);
       }
       if (!with_mass) continue;
-      Matrix24x30 map = Matrix24x30::Zero(), velocity_q = Matrix24x30::Zero(), acceleration_q = Matrix24x30::Zero(),
-                  acceleration_qdot = Matrix24x30::Zero();
-      for (int a = 0; a < 4; ++a) {
-        const NodeMotion& motion = data.node_motions[mesh.elements[e][a]];
-        auto place = [a](Matrix24x30& target, const Matrix6x12& node_block) {
-          target.block<6, 6>(6 * a, 6 * a) = node_block.leftCols<6>();
-          target.block<6, 6>(6 * a, 24) = node_block.rightCols<6>();
-        };
-        place(map, motion.jacobian);
-        if (!jacobians) continue;
-        place(velocity_q, motion.velocity_q);
-        place(acceleration_q, motion.acceleration_q);
-        place(acceleration_qdot, motion.acceleration_qdot);
-      }
-      const Matrix24x30 mass_map = element_data.mass * map;
-      data.element_mass[e] = map.transpose() * mass_map;
-      if (!jacobians) continue;
-      if (!loaded) {
-        data.element_damping[e] =
-            map.transpose() * (element_data.force_qdot * map + element_data.mass * acceleration_qdot);
-        data.element_stiffness[e] = map.transpose() * (element_data.force_q * map +
-                                                       element_data.force_qdot * velocity_q +
-                                                       element_data.mass * acceleration_q);
-        continue;
-      }
-      element::Matrix24x24 force_z = element_data.force_q, force_zdot = element_data.force_qdot;
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) {
-          force_z.block<3, 3>(6 * a, 6 * b) -= load.force_position.block<3, 3>(3 * a, 3 * b);
-          force_zdot.block<3, 3>(6 * a, 6 * b) -= load.force_velocity.block<3, 3>(3 * a, 3 * b);
-        }
-      data.element_damping[e] = map.transpose() * (force_zdot * map + element_data.mass * acceleration_qdot);
-      data.element_stiffness[e] =
-          map.transpose() * (force_z * map + force_zdot * velocity_q + element_data.mass * acceleration_q);
+      const std::array<const NodeMotion*, 4> motions{
+          &data.node_motions[mesh.elements[e][0]], &data.node_motions[mesh.elements[e][1]],
+          &data.node_motions[mesh.elements[e][2]], &data.node_motions[mesh.elements[e][3]]};
+      detail::element_blocks(element_data, motions, loaded ? &load : nullptr, jacobians, data.element_mass[e],
+                             data.element_damping[e], data.element_stiffness[e]);
     }
   });
 
@@ -258,6 +275,116 @@ void evaluate_tire(const TireModel<E>& model, TireData<E>& data, const VectorX& 
               if (at >= 0) stiffness[at] -= pressure_forces[e].nodal_force_derivative[b](i, j);
             }
     }
+  }
+}
+
+/// The change of the Jacobians on a few elements since the last evaluate_tire with Jacobians:
+/// for every element e with `is_local(e, x)` (x its node positions, inertial, 12 entries), its
+/// generalised blocks (detail::element_blocks, with its load) at (q, q_dot, q_ddot) minus those
+/// of that evaluation (data.element_mass, _damping, _stiffness), summed into
+/// data.local_mass_change, data.local_damping_change and data.local_stiffness_change (the
+/// model's pattern; zero outside those elements). The node term d(J^T g)/dx is left out. On the
+/// rolling tire the Newton matrix changes mainly near the road, where the contact patch and the
+/// flattened carcass move through the mesh (the rim frame keeps the rest nearly constant), so
+/// an integrator can correct a kept matrix there (integrate/generalized_alpha.hpp, "local
+/// correction") at the cost of the few elements near the road.
+/// \throws NumericalError naming the element whose frame solve failed
+template <element::ElementFormulation E, ElementLoads Loads, typename IsLocal>
+void evaluate_local_jacobian_change(const TireModel<E>& model, TireData<E>& data, const VectorX& q,
+                                    const VectorX& q_dot, const VectorX& q_ddot, const Loads& loads,
+                                    const IsLocal& is_local) {
+  const auto n = static_cast<Eigen::Index>(model.coordinate_count());
+  require_argument(q.size() == n && q_dot.size() == n && q_ddot.size() == n, "tire state size", q.size(),
+                   std::to_string(n) + " coordinates (q, q_dot and q_ddot)");
+  if (data.local_stiffness_change.nonZeros() != model.pattern.nonZeros()) {
+    data.local_mass_change = model.pattern;
+    data.local_damping_change = model.pattern;
+    data.local_stiffness_change = model.pattern;
+  }
+  const auto& mesh = model.mesh;
+  std::vector<Vector3> positions(mesh.node_count());
+  parallel_for(mesh.node_count(), data.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t node = begin; node < end; ++node)
+      positions[node] = node_motion_value(mesh.node_positions[node], node_inputs(model, node, q),
+                                          node_inputs(model, node, q_dot), node_inputs(model, node, q_ddot))
+                            .position.template head<3>();
+  });
+  std::vector<std::size_t> local;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    Eigen::Matrix<double, 12, 1> x;
+    for (int a = 0; a < 4; ++a) x.segment<3>(3 * a) = positions[mesh.elements[e][a]];
+    if (is_local(e, x)) local.push_back(e);
+  }
+  // The motions of their nodes, once per node.
+  std::vector<int> motion_index(mesh.node_count(), -1);
+  std::vector<std::size_t> local_nodes;
+  for (const std::size_t e : local)
+    for (int a = 0; a < 4; ++a) {
+      const std::size_t node = mesh.elements[e][a];
+      if (motion_index[node] >= 0) continue;
+      motion_index[node] = static_cast<int>(local_nodes.size());
+      local_nodes.push_back(node);
+    }
+  std::vector<NodeMotion> motions(local_nodes.size());
+  parallel_for(local_nodes.size(), data.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t node = local_nodes[k];
+      motions[k] = node_motion_with_derivatives(mesh.node_positions[node], node_inputs(model, node, q),
+                                                node_inputs(model, node, q_dot), node_inputs(model, node, q_ddot));
+    }
+  });
+  struct Change {
+    Matrix30 mass, damping, stiffness;
+  };
+  std::vector<Change> changes(local.size());
+  parallel_for(local.size(), data.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t e = local[k];
+      std::array<const NodeMotion*, 4> element_motions;
+      element::Vector24 z, z_dot;
+      Eigen::Matrix<double, 12, 1> x, x_dot;
+      for (int a = 0; a < 4; ++a) {
+        const NodeMotion& motion = motions[static_cast<std::size_t>(motion_index[mesh.elements[e][a]])];
+        element_motions[a] = &motion;
+        z.segment<6>(6 * a) = motion.position;
+        z_dot.segment<6>(6 * a) = motion.velocity;
+        x.segment<3>(3 * a) = motion.position.head<3>();
+        x_dot.segment<3>(3 * a) = motion.velocity.head<3>();
+      }
+      auto& element_data = data.elements[e];  // its outputs are scratch until the next evaluate_tire
+      try {
+        E::evaluate(model.elements[e], element_data, z, z_dot, true);
+      } catch (const NumericalError& error) {
+        throw NumericalError("tire element " + std::to_string(e) + " (section " +
+                             std::to_string(mesh.element_section(e)) + ", profile segment " +
+                             std::to_string(mesh.element_segment(e)) + "): " + error.what());
+      }
+      ElementLoad load;
+      const bool loaded = loads.element_load(e, x, x_dot, true, load);
+      Change& change = changes[k];
+      detail::element_blocks(element_data, element_motions, loaded ? &load : nullptr, true, change.mass,
+                             change.damping, change.stiffness);
+      change.mass -= data.element_mass[e];
+      change.damping -= data.element_damping[e];
+      change.stiffness -= data.element_stiffness[e];
+    }
+  });
+  data.local_mass_change.coeffs().setZero();
+  data.local_damping_change.coeffs().setZero();
+  data.local_stiffness_change.coeffs().setZero();
+  double* mass = data.local_mass_change.valuePtr();
+  double* damping = data.local_damping_change.valuePtr();
+  double* stiffness = data.local_stiffness_change.valuePtr();
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    const auto& entries = model.element_entries[local[k]];
+    for (int b = 0; b < 30; ++b)
+      for (int a = 0; a < 30; ++a) {
+        const int at = entries[a + 30 * b];
+        if (at < 0) continue;
+        mass[at] += changes[k].mass(a, b);
+        damping[at] += changes[k].damping(a, b);
+        stiffness[at] += changes[k].stiffness(a, b);
+      }
   }
 }
 

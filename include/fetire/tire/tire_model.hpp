@@ -132,6 +132,9 @@ struct TireData {
   SparseMatrix jacobian_q;    ///< dF/dq (the elements' dM_k/dz z_ddot left out, tire/assembly.hpp)
   SparseMatrix jacobian_qdot; ///< dF/dq_dot
   SparseMatrix mass;          ///< dF/dq_ddot = M(q)
+  /// Changes of M, dF/dq_dot and dF/dq on a few elements since the last evaluation with
+  /// Jacobians (evaluate_local_jacobian_change; empty until its first call).
+  SparseMatrix local_mass_change, local_damping_change, local_stiffness_change;
   double elastic_energy = 0.0;  ///< J
   double kinetic_energy = 0.0;  ///< shell and rim, J
   long long evaluations = 0;

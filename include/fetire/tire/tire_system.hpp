@@ -120,6 +120,52 @@ public:
   void evaluate_with_mass(double t, const VectorX& q, const VectorX& q_dot, const VectorX& q_ddot) {
     evaluate_as(t, q, q_dot, q_ddot, Evaluate::residual_and_mass);
   }
+  /// The change of M, dF/dq_dot and dF/dq since the last evaluate with Jacobians on the
+  /// elements near the road (within `local_region_distance` plus their bristles' reach), into
+  /// local_mass_change(), local_jacobian_qdot_change() and local_jacobian_q_change() (the
+  /// pattern of jacobian_q(), zero elsewhere): where the Newton matrix of the rolling tire
+  /// changes from step to step (tire/assembly.hpp, evaluate_local_jacobian_change), for the
+  /// integrators' local correction of a kept matrix (integrate/second_order_system.hpp,
+  /// LocalJacobianSystem).
+  void evaluate_local_change(double t, const VectorX& q, const VectorX& q_dot, const VectorX& q_ddot)
+    requires(with_contact)
+  {
+    set_state(t, q, q_dot, q_ddot);
+    road_contact_->set_time(t);
+    const auto& contact = *road_contact_;
+    const double distance = local_region_distance;
+    evaluate_local_jacobian_change(model_, data_, full_q_, full_q_dot_, full_q_ddot_, contact,
+                                   [&contact, distance](std::size_t e, const Eigen::Matrix<double, 12, 1>& x) {
+                                     return contact.near_road(e, x, distance);
+                                   });
+    if (whole_) return;
+    if (local_mass_change_.nonZeros() != jacobian_q_.nonZeros()) {
+      local_mass_change_ = jacobian_q_;
+      local_jacobian_qdot_change_ = jacobian_q_;
+      local_jacobian_q_change_ = jacobian_q_;
+    }
+    copy_values(data_.local_mass_change, local_mass_change_);
+    copy_values(data_.local_damping_change, local_jacobian_qdot_change_);
+    copy_values(data_.local_stiffness_change, local_jacobian_q_change_);
+  }
+  const SparseMatrix& local_mass_change() const
+    requires(with_contact)
+  {
+    return whole_ ? data_.local_mass_change : local_mass_change_;
+  }
+  const SparseMatrix& local_jacobian_qdot_change() const
+    requires(with_contact)
+  {
+    return whole_ ? data_.local_damping_change : local_jacobian_qdot_change_;
+  }
+  const SparseMatrix& local_jacobian_q_change() const
+    requires(with_contact)
+  {
+    return whole_ ? data_.local_stiffness_change : local_jacobian_q_change_;
+  }
+  /// The local region of evaluate_local_change: elements whose node box comes within this
+  /// distance (plus 1.5 times their longest bristle) of the road, m.
+  double local_region_distance = 0.03;
   const VectorX& residual() const { return residual_; }
   const SparseMatrix& jacobian_q() const { return whole_ ? data_.jacobian_q : jacobian_q_; }
   const SparseMatrix& jacobian_qdot() const { return whole_ ? data_.jacobian_qdot : jacobian_qdot_; }
@@ -269,7 +315,8 @@ private:
     return force;
   }
 
-  void evaluate_as(double t, const VectorX& q, const VectorX& q_dot, const VectorX& q_ddot, Evaluate what) {
+  /// The wheel's state at t from the system's (the held coordinates filled in).
+  void set_state(double t, const VectorX& q, const VectorX& q_dot, const VectorX& q_ddot) {
     update_held(t);
     for (std::size_t k = 0; k < selected_.size(); ++k) {
       const auto i = static_cast<Eigen::Index>(k);
@@ -277,6 +324,10 @@ private:
       full_q_dot_[selected_[k]] = q_dot[i];
       full_q_ddot_[selected_[k]] = q_ddot[i];
     }
+  }
+
+  void evaluate_as(double t, const VectorX& q, const VectorX& q_dot, const VectorX& q_ddot, Evaluate what) {
+    set_state(t, q, q_dot, q_ddot);
     if constexpr (with_contact) {
       road_contact_->set_time(t);
       evaluate_tire(model_, data_, full_q_, full_q_dot_, full_q_ddot_, what, *road_contact_);
@@ -327,6 +378,7 @@ private:
   std::vector<std::pair<std::size_t, int>> joint_diagonal_;  ///< (rim coordinate, value index) of joint springs
   VectorX full_q_, full_q_dot_, full_q_ddot_, residual_;
   SparseMatrix jacobian_q_, jacobian_qdot_, mass_;
+  SparseMatrix local_mass_change_, local_jacobian_qdot_change_, local_jacobian_q_change_;  ///< evaluate_local_change
 };
 
 } // namespace fetire::tire
