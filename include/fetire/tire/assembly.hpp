@@ -49,6 +49,20 @@ enum class Evaluate {
 
 namespace detail {
 
+/// E::evaluate of element e, its failure named with the element's place in the mesh.
+/// \throws NumericalError naming the element whose frame solve (33.2) failed
+template <element::ElementFormulation E>
+void evaluate_element(const TireModel<E>& model, typename E::Data& element_data, std::size_t e,
+                      const element::Vector24& z, const element::Vector24& z_dot, bool jacobians) {
+  try {
+    E::evaluate(model.elements[e], element_data, z, z_dot, jacobians);
+  } catch (const NumericalError& error) {
+    const auto& mesh = model.mesh;
+    throw NumericalError("tire element " + std::to_string(e) + " (section " + std::to_string(mesh.element_section(e)) +
+                         ", profile segment " + std::to_string(mesh.element_segment(e)) + "): " + error.what());
+  }
+}
+
 /// An element's generalised blocks (33.4) through the node map J of its four nodes and the
 /// rim (24 x 30): mass = J^T M_k J; when `jacobians`, also damping = J^T (dk/dz_dot J +
 /// M_k dz_ddot/dx_dot) and stiffness = J^T (dk/dz J + dk/dz_dot dz_dot/dx + M_k dz_ddot/dx),
@@ -135,13 +149,7 @@ void evaluate_tire(const TireModel<E>& model, TireData<E>& data, const VectorX& 
         z_ddot.segment<6>(6 * a) = motion.acceleration;
       }
       auto& element_data = data.elements[e];
-      try {
-        E::evaluate(model.elements[e], element_data, z, z_dot, jacobians);
-      } catch (const NumericalError& error) {
-        throw NumericalError("tire element " + std::to_string(e) + " (section " +
-                             std::to_string(mesh.element_section(e)) + ", profile segment " +
-                             std::to_string(mesh.element_segment(e)) + "): " + error.what());
-      }
+      detail::evaluate_element(model, element_data, e, z, z_dot, jacobians);
       data.element_forces[e] = element_data.mass * z_ddot + element_data.force;
       Eigen::Matrix<double, 12, 1> x, x_dot;
       for (int a = 0; a < 4; ++a) {
@@ -352,13 +360,7 @@ void evaluate_local_jacobian_change(const TireModel<E>& model, TireData<E>& data
         x_dot.segment<3>(3 * a) = motion.velocity.head<3>();
       }
       auto& element_data = data.elements[e];  // its outputs are scratch until the next evaluate_tire
-      try {
-        E::evaluate(model.elements[e], element_data, z, z_dot, true);
-      } catch (const NumericalError& error) {
-        throw NumericalError("tire element " + std::to_string(e) + " (section " +
-                             std::to_string(mesh.element_section(e)) + ", profile segment " +
-                             std::to_string(mesh.element_segment(e)) + "): " + error.what());
-      }
+      detail::evaluate_element(model, element_data, e, z, z_dot, true);
       ElementLoad load;
       const bool loaded = loads.element_load(e, x, x_dot, true, load);
       Change& change = changes[k];
