@@ -116,6 +116,93 @@ TEST_CASE("road contact: the contact forces' Jacobians agree with finite differe
   CHECK(error_qdot < 1e-5 * largest_qdot);
 }
 
+TEST_CASE("road contact: a bristle that touches the road within a step is anchored where it touched",
+          "[tire][contact]") {
+  // The inflated wheel above the flat road, then moved rigidly by (dx, 0, -dz) over a step:
+  // every tip moves on a straight line and touches the road at the fraction
+  // s = (z_old - H) / (z_old - z_new) of the step, at x_old + s dx. A sticking bristle's
+  // anchor after the step must be there, not at its end-of-step contact point.
+  TireDescription tire = bundled_tire(8, 12);
+  TireOptions options;
+  options.gravity.setZero();
+  const auto model = make_tire_model<Element>(tire, options);
+  TireData<Element> data(model);
+  const InflationResult inflated = inflated_equilibrium(model, data);
+  const auto contact_model = contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact));
+  const double overall_radius = 0.5 * tire.tread.overall_diameter;
+  const double road_height = -overall_radius - 1e-3;  // 1 mm below the lowest tip
+  const road::Ground ground = road::fixed_ground(std::make_shared<road::FlatRoad>(road_height));
+  const VectorX q0 = inflated.q, at_rest = VectorX::Zero(q0.size());
+  VectorX q1 = q0;
+  const int rim = model.rim_first();
+  const double dx = 1e-3, dz = 3e-3, step = 1e-3;
+  q1[rim + 0] += dx;
+  q1[rim + 2] -= dz;
+
+  contact::ContactData moved(contact_model.layout);
+  TireSystem<Element, Law> system(model, data, RimSupport::free(), contact_model, moved, ground);
+  system.accept_step(0.0, q0, at_rest);
+  REQUIRE(moved.totals.bristles_in_contact == 0);
+  std::vector<Vector3> old_tips(moved.results.size());
+  for (std::size_t b = 0; b < old_tips.size(); ++b) old_tips[b] = moved.results[b].tip;
+  system.accept_step(step, q1, at_rest);
+
+  std::size_t checked = 0;
+  double tip_motion_error = 0.0, anchor_error = 0.0, smallest_fraction = 1.0, largest_fraction = 0.0;
+  for (std::size_t b = 0; b < old_tips.size(); ++b) {
+    const contact::BristleResult& result = moved.results[b];
+    if (!result.in_contact || result.mode != contact::FrictionMode::sticking) continue;
+    tip_motion_error = std::max(tip_motion_error, (result.tip - old_tips[b] - Vector3(dx, 0.0, -dz)).norm());
+    const double s = (old_tips[b].z() - road_height) / (old_tips[b].z() - result.tip.z());
+    const Vector3 touched(old_tips[b].x() + s * dx, old_tips[b].y(), road_height);
+    anchor_error = std::max(anchor_error, (moved.state[b].anchor - touched).head<2>().norm());
+    smallest_fraction = std::min(smallest_fraction, s);
+    largest_fraction = std::max(largest_fraction, s);
+    ++checked;
+  }
+  INFO(checked << " sticking bristles touched at s = " << smallest_fraction << " .. " << largest_fraction);
+  REQUIRE(checked > 10);
+  CHECK(largest_fraction - smallest_fraction > 0.1);  // several rows, touching at different times
+  CHECK(tip_motion_error < 1e-12);                    // the wheel moved rigidly
+  CHECK(anchor_error < 1e-12);
+  CHECK(moved.totals.bristles_sliding == 0);
+
+  // The same move accepted at the same time (a static solve's state, no step in between):
+  // the bristles touch "now", at their contact points, without a deviation.
+  contact::ContactData in_place(contact_model.layout);
+  TireSystem<Element, Law> static_system(model, data, RimSupport::free(), contact_model, in_place, ground);
+  static_system.accept_step(0.0, q0, at_rest);
+  static_system.accept_step(0.0, q1, at_rest);
+  double static_offset = 0.0;
+  for (std::size_t b = 0; b < in_place.results.size(); ++b)
+    if (in_place.results[b].in_contact)
+      static_offset = std::max(static_offset, (in_place.state[b].anchor - in_place.results[b].contact_point).norm());
+  CHECK(in_place.totals.bristles_in_contact == moved.totals.bristles_in_contact);
+  CHECK(static_offset < 1e-15);
+
+  // The history keeps the tips out of contact: saved and restored, the next step is the same.
+  contact::ContactData restored(contact_model.layout);
+  contact::restore_contact_history(restored, contact::contact_history(moved));
+  for (std::size_t b = 0; b < restored.state.size(); ++b) {
+    const contact::BristleState &a = moved.state[b], &c = restored.state[b];
+    REQUIRE(a.in_contact == c.in_contact);
+    REQUIRE(a.previous_tip_known == c.previous_tip_known);
+    REQUIRE(a.previous_penetration == c.previous_penetration);
+    REQUIRE((a.in_contact ? a.anchor == c.anchor : a.previous_tip == c.previous_tip));
+  }
+  // An older history of five numbers per bristle still loads (tips out of contact unknown),
+  // and a wrong size is refused with the expected sizes.
+  const auto n = static_cast<Eigen::Index>(moved.state.size());
+  Eigen::VectorXd older = Eigen::VectorXd::Zero(5 * n + 2);
+  older[5 * n] = step;
+  contact::ContactData from_older(contact_model.layout);
+  contact::restore_contact_history(from_older, older);
+  CHECK_FALSE(from_older.state[0].previous_tip_known);
+  CHECK(from_older.totals.time == step);
+  CHECK_THROWS_WITH(contact::restore_contact_history(from_older, Eigen::VectorXd::Zero(4 * n)),
+                    Catch::Contains("6 per bristle"));
+}
+
 TEST_CASE("road contact: a tire pressed on the flat road by a load carries it on its bristles", "[tire][contact][slow]") {
   const TireDescription tire = bundled_tire(24, 36);
   TireOptions options;

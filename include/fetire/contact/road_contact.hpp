@@ -14,8 +14,10 @@
 /// **History.** The anchors and friction modes (ContactData::state) change only when a step
 /// is accepted (accept_contact_step): within a step the residual sees the anchors of the last
 /// accepted step, so every residual is a function of (q, q_dot) alone, as the implicit
-/// integrators need. A bristle that touches the road first within a step has its anchor at
-/// its own contact point (no deviation yet); the anchor is set there when the step is accepted.
+/// integrators need. A bristle that touches the road first within a step is anchored where it
+/// touched: its tip and penetration at the last accepted step (above the road) and now (in it)
+/// give the fraction of the step before the touch, and the tip's tangential motion relative to
+/// the road since then is its deviation (docs/theory/contact.md, section 6).
 ///
 /// **Jacobians.** With the road locally flat (road/road.hpp), the derivatives are exact up
 /// to the road's curvature: df/dp = -(dN/dDelta_n) n n^T + (dF/dDelta_tau) P - (dF/dDelta_n) n^T,
@@ -47,7 +49,12 @@ namespace fetire::contact {
 struct BristleState {
   bool in_contact = false;
   FrictionMode mode = FrictionMode::sticking;
-  Vector3 anchor = Vector3::Zero();  ///< where the tip sticks, road frame, m
+  Vector3 anchor = Vector3::Zero();  ///< where the tip sticks, road frame, m (in contact)
+  /// Out of contact, but near the road: the tip (road frame, m) and its penetration (m, <= 0
+  /// above the road) at the last accepted step, where the anchor of a first touch is found.
+  bool previous_tip_known = false;
+  Vector3 previous_tip = Vector3::Zero();
+  double previous_penetration = 0.0;
 };
 
 /// One bristle at the last accepted step (outputs, ParaView export).
@@ -105,43 +112,68 @@ struct ContactData {
 /// Name of the contact history block in state files (integrate/state_file.hpp).
 inline constexpr const char* contact_history_name = "bristle_anchors";
 
-/// The contact history for a state file: per bristle (in contact 0/1, mode 0 sticking /
-/// 1 sliding, anchor x, y, z in m), then the time of the last accepted step and FrWork.
+/// The contact history for a state file: per bristle six numbers, then the time of the last
+/// accepted step and FrWork. In contact: 1, mode (0 sticking / 1 sliding), anchor x, y, z (m),
+/// 0. Out of contact: 0, 0, the tip's position x, y, z at that step (road frame, m) and its
+/// penetration there (m, <= 0), or -DBL_MAX in the last slot when the road was not found
+/// under the tip.
 inline Eigen::VectorXd contact_history(const ContactData& data) {
   const auto n = static_cast<Eigen::Index>(data.state.size());
-  Eigen::VectorXd history(5 * n + 2);
+  Eigen::VectorXd history(6 * n + 2);
   for (Eigen::Index b = 0; b < n; ++b) {
     const BristleState& state = data.state[static_cast<std::size_t>(b)];
-    history[5 * b] = state.in_contact ? 1.0 : 0.0;
-    history[5 * b + 1] = state.mode == FrictionMode::sliding ? 1.0 : 0.0;
-    history.segment<3>(5 * b + 2) = state.anchor;
+    history[6 * b] = state.in_contact ? 1.0 : 0.0;
+    history[6 * b + 1] = state.mode == FrictionMode::sliding ? 1.0 : 0.0;
+    if (state.in_contact) {
+      history.segment<3>(6 * b + 2) = state.anchor;
+      history[6 * b + 5] = 0.0;
+    } else {
+      history.segment<3>(6 * b + 2) = state.previous_tip;
+      history[6 * b + 5] = state.previous_tip_known ? state.previous_penetration : -std::numeric_limits<double>::max();
+    }
   }
   // A state saved before any accepted step has no time yet: -inf stands for "none" (finite files).
-  history[5 * n] = std::isnan(data.totals.time) ? -std::numeric_limits<double>::max() : data.totals.time;
-  history[5 * n + 1] = data.totals.friction_work;
+  history[6 * n] = std::isnan(data.totals.time) ? -std::numeric_limits<double>::max() : data.totals.time;
+  history[6 * n + 1] = data.totals.friction_work;
   return history;
 }
 
 /// Restores the contact history saved by contact_history() (the results and totals other
-/// than time and FrWork are those of the next accepted step).
+/// than time and FrWork are those of the next accepted step). A history of five numbers
+/// per bristle (files written before the tips out of contact were kept) restores the
+/// anchors; bristles that touch first in the next step then start without a deviation.
 /// \throws ArgumentError when the block does not belong to this layout
 inline void restore_contact_history(ContactData& data, const Eigen::VectorXd& history) {
   const auto n = static_cast<Eigen::Index>(data.state.size());
-  require_argument(history.size() == 5 * n + 2, std::string("state block '") + contact_history_name + "' size",
-                   history.size(), std::to_string(5 * n + 2) + " (5 per bristle of this tire's layout, plus 2)");
+  require_argument(history.size() == 6 * n + 2 || history.size() == 5 * n + 2,
+                   std::string("state block '") + contact_history_name + "' size", history.size(),
+                   std::to_string(6 * n + 2) + " (6 per bristle of this tire's layout, plus 2; or " +
+                       std::to_string(5 * n + 2) + ", 5 per bristle, from older files)");
+  const Eigen::Index per_bristle = history.size() == 6 * n + 2 ? 6 : 5;
   for (Eigen::Index b = 0; b < n; ++b) {
     BristleState& state = data.state[static_cast<std::size_t>(b)];
-    require_argument(history[5 * b] == 0.0 || history[5 * b] == 1.0, "bristle_anchors: contact flag of bristle " + std::to_string(b),
-                     history[5 * b], "0 or 1");
-    state.in_contact = history[5 * b] == 1.0;
-    state.mode = history[5 * b + 1] == 1.0 ? FrictionMode::sliding : FrictionMode::sticking;
-    state.anchor = history.segment<3>(5 * b + 2);
+    const Eigen::Index at = per_bristle * b;
+    require_argument(history[at] == 0.0 || history[at] == 1.0, "bristle_anchors: contact flag of bristle " + std::to_string(b),
+                     history[at], "0 or 1");
+    state = BristleState{};
+    state.in_contact = history[at] == 1.0;
+    state.mode = history[at + 1] == 1.0 ? FrictionMode::sliding : FrictionMode::sticking;
+    if (state.in_contact) {
+      state.anchor = history.segment<3>(at + 2);
+    } else if (per_bristle == 6 && history[at + 5] != -std::numeric_limits<double>::max()) {
+      require_argument(history[at + 5] <= 0.0, "bristle_anchors: penetration of bristle " + std::to_string(b) + " out of contact",
+                       history[at + 5], "<= 0 m (above the road), or -DBL_MAX (road not found)");
+      state.previous_tip_known = true;
+      state.previous_tip = history.segment<3>(at + 2);
+      state.previous_penetration = history[at + 5];
+    }
   }
   data.results.assign(data.results.size(), BristleResult{});
   data.totals = ContactTotals{};
-  data.totals.time = history[5 * n] == -std::numeric_limits<double>::max() ? std::numeric_limits<double>::quiet_NaN()
-                                                                            : history[5 * n];
-  data.totals.friction_work = history[5 * n + 1];
+  const Eigen::Index tail = per_bristle * n;
+  data.totals.time = history[tail] == -std::numeric_limits<double>::max() ? std::numeric_limits<double>::quiet_NaN()
+                                                                          : history[tail];
+  data.totals.friction_work = history[tail + 1];
 }
 
 namespace detail {
@@ -149,18 +181,30 @@ namespace detail {
 /// One bristle against the ground: geometry and law response.
 struct BristleContact {
   bool touching = false;
+  bool surface_found = false;               ///< the road was found under the tip
+  double penetration = 0.0;                 ///< the tip's signed penetration (< 0 above), when found, m
+  Vector3 road_tip = Vector3::Zero();       ///< the tip in the road frame, m
   Vector3 normal = Vector3::UnitZ();
   Vector3 contact_point = Vector3::Zero();  ///< road frame
+  /// d Delta_tau / dp at fixed history (road locally flat): P with an anchor, the first touch's
+  /// (C11a) within a step, zero for a first touch without a previous tip.
+  Matrix3 deviation_tip = Matrix3::Zero();
   BristleKinematics kinematics;
   BristleResponse response;
 };
 
+/// \param within_step true when `time` is after the last accepted step's (a time step, not
+///   a static solve at the accepted time): only then is a first touch anchored where it
+///   happened during the step
 template <ContactLaw L>
 BristleContact bristle_contact(const L& law, const Bristle& bristle, const BristleState& state,
-                               const road::Ground& ground, double time, const Vector3& tip,
+                               const road::Ground& ground, double time, bool within_step, const Vector3& tip,
                                const Vector3& tip_velocity) {
   BristleContact contact;
-  const road::SurfacePoint surface = ground.surface->probe(ground.to_road(tip, time));
+  contact.road_tip = ground.to_road(tip, time);
+  const road::SurfacePoint surface = ground.surface->probe(contact.road_tip);
+  contact.surface_found = surface.found;
+  contact.penetration = surface.penetration;
   if (!surface.found || !(surface.penetration > 0.0)) return contact;
   contact.touching = true;
   contact.normal = surface.normal;
@@ -169,8 +213,21 @@ BristleContact bristle_contact(const L& law, const Bristle& bristle, const Brist
   const Matrix3 tangential = Matrix3::Identity() - surface.normal * surface.normal.transpose();
   contact.kinematics.penetration = surface.penetration;
   contact.kinematics.penetration_rate = -surface.normal.dot(relative_velocity);
-  contact.kinematics.deviation =
-      state.in_contact ? Vector3(tangential * (surface.surface_point - state.anchor)) : Vector3::Zero();
+  if (state.in_contact) {
+    contact.kinematics.deviation = tangential * (surface.surface_point - state.anchor);
+    contact.deviation_tip = tangential;
+  } else if (within_step && state.previous_tip_known) {
+    // (C11a) first touch within the step: the penetration, linear in time from g <= 0 at the
+    // last accepted step to p > 0 now, was zero at the fraction s = -g / (p - g) of the step;
+    // the tip's tangential motion relative to the road since then, (1 - s) w with
+    // w = P (tip - previous tip), is the deviation from where it touched.
+    const double g = state.previous_penetration, p = surface.penetration;
+    const double s = -g / (p - g);
+    const Vector3 w = tangential * (contact.road_tip - state.previous_tip);
+    contact.kinematics.deviation = (1.0 - s) * w;
+    // ds/dp = g / (p - g)^2 and dp/dtip = -n.
+    contact.deviation_tip = (1.0 - s) * tangential + (g / ((p - g) * (p - g))) * w * surface.normal.transpose();
+  }
   contact.kinematics.sliding_velocity = tangential * relative_velocity;
   contact.response = law.respond(contact.kinematics, bristle.stiffness,
                                  state.in_contact ? state.mode : FrictionMode::sticking);
@@ -218,12 +275,13 @@ public:
     using Dual12 = Dual<12>;
     std::array<Vector3T<Dual12>, 4> dual_nodes;  // seeded at the first touching bristle: most loaded elements have none
     bool dual_nodes_seeded = false;
+    const bool within_step = time_ > data_.totals.time;  // false before any accepted step (NaN)
     for (std::uint32_t b = first; b < last; ++b) {
       const Bristle& bristle = layout.bristles[b];
       const BristleTip<double> tip = bristle_tip<double>(nodes, bristle.xi, bristle.eta, bristle.free_length);
       const Vector3 tip_velocity = tip.jacobian * x_dot;
       const detail::BristleContact contact =
-          detail::bristle_contact(model_.law, bristle, data_.state[b], ground_, time_, tip.position, tip_velocity);
+          detail::bristle_contact(model_.law, bristle, data_.state[b], ground_, time_, within_step, tip.position, tip_velocity);
       if (!contact.touching) continue;
       const BristleResponse& r = contact.response;
       const Vector3 force = r.normal_force * contact.normal + r.friction_force;
@@ -231,12 +289,11 @@ public:
       loaded = true;
       load.force += tip.jacobian.transpose() * force;
       if (!jacobians) continue;
-      // df/dp and df/dp_dot (road locally flat; the anchor fixed within the step).
+      // df/dp and df/dp_dot (road locally flat; the history fixed within the step).
       const Vector3& n = contact.normal;
       const Matrix3 tangential = Matrix3::Identity() - n * n.transpose();
       const Matrix3 force_tip = -r.normal_force_penetration * n * n.transpose() +
-                                (data_.state[b].in_contact ? Matrix3(r.friction_deviation * tangential) : Matrix3::Zero()) -
-                                r.friction_penetration * n.transpose();
+                                r.friction_deviation * contact.deviation_tip - r.friction_penetration * n.transpose();
       const Matrix3 force_tip_velocity = r.normal_force_rate * (-n * n.transpose()) + r.friction_velocity * tangential -
                                          r.friction_rate * n.transpose();
       // Second derivatives of the tip from the dual pass: d(J)/dx gives dp_dot/dx = dJ/dx x_dot
@@ -308,6 +365,7 @@ void accept_contact_step(const ContactModel<L>& model, ContactData& data, const 
   // A first step, or a restart at an earlier time, adds no friction work.
   const double elapsed =
       std::isnan(data.totals.time) || time < data.totals.time ? 0.0 : time - data.totals.time;
+  const bool within_step = time > data.totals.time;  // as RoadContact::element_load's residuals
   const Vector3 across = Vector3::UnitZ().cross(heading);
   double ahead = -1e300, behind = 1e300, left = -1e300, right = 1e300, pressure_sum = 0.0;
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
@@ -325,12 +383,17 @@ void accept_contact_step(const ContactModel<L>& model, ContactData& data, const 
       const Vector3 tip_velocity = tip.jacobian * velocities;
       BristleState& state = data.state[b];
       const detail::BristleContact contact =
-          detail::bristle_contact(model.law, bristle, state, ground, time, tip.position, tip_velocity);
+          detail::bristle_contact(model.law, bristle, state, ground, time, within_step, tip.position, tip_velocity);
       BristleResult& result = data.results[b];
       result = BristleResult{};
       result.tip = tip.position;
       if (!contact.touching || contact.response.normal_force <= 0.0) {
+        // Out of contact: the anchor is forgotten; the tip is kept for a first touch in the
+        // next step (one leaving the road counts as touching at the next step's start).
         state = BristleState{};
+        state.previous_tip_known = contact.surface_found;
+        state.previous_tip = contact.road_tip;
+        state.previous_penetration = std::min(contact.penetration, 0.0);
         continue;
       }
       const BristleResponse& r = contact.response;
@@ -342,6 +405,7 @@ void accept_contact_step(const ContactModel<L>& model, ContactData& data, const 
       result.sliding_speed = r.mode == FrictionMode::sliding ? contact.kinematics.sliding_velocity.norm() : 0.0;
       // (33.6) the anchor keeps the deviation the law leaves after the step.
       const Vector3 deviation = model.law.deviation_after_step(contact.kinematics, bristle.stiffness, r);
+      state = BristleState{};
       state.in_contact = true;
       state.mode = r.mode;
       state.anchor = contact.contact_point - deviation;
