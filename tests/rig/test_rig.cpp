@@ -121,6 +121,30 @@ TEST_CASE("rig free rolling (33.3.13.6): the effective radius lies between the l
   CHECK(-rolling.longitudinal_force < 0.02 * rolling.load);
 }
 
+TEST_CASE("rig free rolling: the effective radius converges with the step (first contacts anchored within it)",
+          "[rig][slow]") {
+  // At 10 m/s a step of 1 ms moves the road 10 mm under the tire: bristle rows enter the
+  // patch inside a step. Anchored where they touch (docs/theory/contact.md, C11a), r_e0 at
+  // h = 1 ms is that at 0.5 ms to 0.1 mm; anchored at their end-of-step contact points (the
+  // law before C11a) the two differed by 0.22 mm in this test (319.67 and 319.45 mm).
+  rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
+  const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
+  rig::FreeRollingOptions free;
+  free.speed = 10.0;
+  free.duration = 0.06;
+  free.averaging_window = 0.03;
+  const rig::FreeRollingResult fine = rig::free_rolling(tire, loaded, free);
+  free.integrator.step = 1e-3;
+  const rig::FreeRollingResult coarse = rig::free_rolling(tire, loaded, free);
+  REQUIRE(fine.run.completed);
+  REQUIRE(coarse.run.completed);
+  WARN("free rolling at 10 m/s: r_e0 " << 1e3 * fine.effective_radius << " mm at h 0.5 ms ("
+       << fine.statistics.steps << " steps), " << 1e3 * coarse.effective_radius << " mm at h 1 ms ("
+       << coarse.statistics.steps << " steps); Fx " << fine.longitudinal_force << " / " << coarse.longitudinal_force
+       << " N");
+  CHECK(std::abs(coarse.effective_radius - fine.effective_radius) < 1e-4);
+}
+
 TEST_CASE("rig controls: the smooth step holds its ends, passes the middle, and its derivatives are the finite "
           "differences of its value",
           "[rig][fast]") {
