@@ -395,43 +395,54 @@ private:
       const double tau = options_.local_correction_threshold;
       const int* column_starts = newton_.outerIndexPtr();
       const int* rows = newton_.innerIndexPtr();
-      std::vector<Eigen::Triplet<double, int>> change;
+      const double* m = mass.valuePtr();
+      const double* d = damping.valuePtr();
+      const double* k = stiffness.valuePtr();
+      const auto change_at = [&](int at) { return m[at] + c_v * d[at] + c_q * k[at]; };
+      // One pass over the pattern: which coordinates the change couples strongly.
       std::vector<char> in_block(static_cast<std::size_t>(n_), 0);
       for (int column = 0; column < static_cast<int>(n_); ++column)
         for (int at = column_starts[column]; at < column_starts[column + 1]; ++at) {
-          const double e = mass.valuePtr()[at] + c_v * damping.valuePtr()[at] + c_q * stiffness.valuePtr()[at];
+          const double e = change_at(at);
           if (e == 0.0) continue;
           const int row = rows[at];
-          change.emplace_back(row, column, e);
           if (std::abs(e) > tau * std::sqrt(newton_diagonal_[row] * newton_diagonal_[column]))
             in_block[static_cast<std::size_t>(row)] = in_block[static_cast<std::size_t>(column)] = 1;
         }
-      local_change_.resize(n_, n_);
-      local_change_.setFromTriplets(change.begin(), change.end());
       local_coordinates_.clear();
       std::vector<int> block_index(static_cast<std::size_t>(n_), -1);
-      for (int k = 0; k < static_cast<int>(n_); ++k)
-        if (in_block[static_cast<std::size_t>(k)]) {
-          block_index[static_cast<std::size_t>(k)] = static_cast<int>(local_coordinates_.size());
-          local_coordinates_.push_back(k);
+      for (int c = 0; c < static_cast<int>(n_); ++c)
+        if (in_block[static_cast<std::size_t>(c)]) {
+          block_index[static_cast<std::size_t>(c)] = static_cast<int>(local_coordinates_.size());
+          local_coordinates_.push_back(c);
         }
       if (local_coordinates_.empty()) return;
-      // (S + E)_BB: S's entries in B x B plus E's there.
-      std::vector<Eigen::Triplet<double, int>> block;
-      for (int column : local_coordinates_)
-        for (int at = column_starts[column]; at < column_starts[column + 1]; ++at) {
-          const int row = rows[at];
-          if (block_index[static_cast<std::size_t>(row)] >= 0)
-            block.emplace_back(block_index[static_cast<std::size_t>(row)], block_index[static_cast<std::size_t>(column)],
-                               newton_.valuePtr()[at]);
-        }
-      for (const auto& entry : change)
-        if (block_index[static_cast<std::size_t>(entry.row())] >= 0 && block_index[static_cast<std::size_t>(entry.col())] >= 0)
-          block.emplace_back(block_index[static_cast<std::size_t>(entry.row())],
-                             block_index[static_cast<std::size_t>(entry.col())], entry.value());
       const auto size = static_cast<Eigen::Index>(local_coordinates_.size());
+      // E's rows in B (all that correct_locally needs of it) and (S + E)_BB, both built column
+      // by column in order: S's rows are sorted in each column and block_index keeps their order.
+      local_change_.resize(size, n_);
+      local_change_.reserve(static_cast<Eigen::Index>(newton_.nonZeros() / 4));
+      for (int column = 0; column < static_cast<int>(n_); ++column) {
+        local_change_.startVec(column);
+        for (int at = column_starts[column]; at < column_starts[column + 1]; ++at) {
+          const int row = block_index[static_cast<std::size_t>(rows[at])];
+          if (row < 0) continue;
+          const double e = change_at(at);
+          if (e != 0.0) local_change_.insertBack(row, column) = e;
+        }
+      }
+      local_change_.finalize();
       SparseMatrix block_matrix(size, size);
-      block_matrix.setFromTriplets(block.begin(), block.end());  // sums S's and E's entries
+      block_matrix.reserve(static_cast<Eigen::Index>(local_change_.nonZeros()));
+      for (Eigen::Index b = 0; b < size; ++b) {
+        const int column = local_coordinates_[static_cast<std::size_t>(b)];
+        block_matrix.startVec(b);
+        for (int at = column_starts[column]; at < column_starts[column + 1]; ++at) {
+          const int row = block_index[static_cast<std::size_t>(rows[at])];
+          if (row >= 0) block_matrix.insertBack(row, b) = newton_.valuePtr()[at] + change_at(at);
+        }
+      }
+      block_matrix.finalize();
       block_matrix.makeCompressed();
       local_solver_ = KluSolver(KluOrdering::amd);
       local_solver_.analyze(block_matrix);
@@ -447,10 +458,7 @@ private:
   /// updated matrix, r - (S + E) delta = -E delta, solved with (S + E)_BB and added on B
   /// (a multiplicative two-level step).
   void correct_locally() {
-    local_residual_ = local_change_ * delta_;
-    local_rhs_.resize(static_cast<Eigen::Index>(local_coordinates_.size()));
-    for (std::size_t k = 0; k < local_coordinates_.size(); ++k)
-      local_rhs_[static_cast<Eigen::Index>(k)] = -local_residual_[local_coordinates_[k]];
+    local_rhs_ = -(local_change_ * delta_);  // local_change_ holds E's rows in B
     local_solver_.solve(local_rhs_);
     for (std::size_t k = 0; k < local_coordinates_.size(); ++k)
       delta_[local_coordinates_[k]] += local_rhs_[static_cast<Eigen::Index>(k)];
@@ -592,8 +600,8 @@ private:
   KluSolver solver_;  // M for the initial accelerations, then the Newton matrices
   // Local correction (prepare_local_correction): |diag S| of the factorised matrix, the change
   // E, the block B and its solver.
-  Eigen::VectorXd newton_diagonal_, local_residual_, local_rhs_;
-  SparseMatrix local_change_;
+  Eigen::VectorXd newton_diagonal_, local_rhs_;
+  SparseMatrix local_change_;  // E restricted to the rows in B
   std::vector<int> local_coordinates_;
   KluSolver local_solver_{KluOrdering::amd};
   bool local_ready_ = false;
