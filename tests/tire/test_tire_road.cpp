@@ -35,6 +35,28 @@ TireDescription bundled_tire(std::size_t segments, std::size_t sections) {
 
 Eigen::Matrix<double, 6, 1> rim_pose_zero() { return Eigen::Matrix<double, 6, 1>::Zero(); }
 
+/// The bundled tire on a coarse mesh, inflated, without gravity, with its contact model: for
+/// the tests that put it on a road.
+struct PressedTire {
+  TireDescription tire;
+  TireModel<Element> model;
+  TireData<Element> data;
+  contact::ContactModel<Law> contact_model;
+  contact::ContactData contact_data;
+  InflationResult inflated;
+
+  PressedTire(std::size_t segments, std::size_t sections)
+      : tire(bundled_tire(segments, sections)), model(make_tire_model<Element>(tire, no_gravity())), data(model),
+        contact_model(contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact))),
+        contact_data(contact_model.layout), inflated(inflated_equilibrium(model, data)) {}
+  static TireOptions no_gravity() {
+    TireOptions options;
+    options.gravity.setZero();
+    return options;
+  }
+  double overall_radius() const { return 0.5 * tire.tread.overall_diameter; }
+};
+
 } // namespace
 
 TEST_CASE("road contact: the contact forces' Jacobians agree with finite differences, sticking and sliding",
@@ -122,17 +144,13 @@ TEST_CASE("road contact: a bristle that touches the road within a step is anchor
   // every tip moves on a straight line and touches the road at the fraction
   // s = (z_old - H) / (z_old - z_new) of the step, at x_old + s dx. A sticking bristle's
   // anchor after the step must be there, not at its end-of-step contact point.
-  TireDescription tire = bundled_tire(8, 12);
-  TireOptions options;
-  options.gravity.setZero();
-  const auto model = make_tire_model<Element>(tire, options);
-  TireData<Element> data(model);
-  const InflationResult inflated = inflated_equilibrium(model, data);
-  const auto contact_model = contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact));
-  const double overall_radius = 0.5 * tire.tread.overall_diameter;
-  const double road_height = -overall_radius - 1e-3;  // 1 mm below the lowest tip
+  PressedTire tire(8, 12);
+  const auto& model = tire.model;
+  auto& data = tire.data;
+  const auto& contact_model = tire.contact_model;
+  const double road_height = -tire.overall_radius() - 1e-3;  // 1 mm below the lowest tip
   const road::Ground ground = road::fixed_ground(std::make_shared<road::FlatRoad>(road_height));
-  const VectorX q0 = inflated.q, at_rest = VectorX::Zero(q0.size());
+  const VectorX q0 = tire.inflated.q, at_rest = VectorX::Zero(q0.size());
   VectorX q1 = q0;
   const int rim = model.rim_first();
   const double dx = 1e-3, dz = 3e-3, step = 1e-3;
@@ -293,31 +311,6 @@ TEST_CASE("bounce test (33.3.13.3): h_{i+1}/h_i = (v_{i+1}/v_i)^2 over five boun
   CHECK(restitution[0] < 1.0);
 }
 
-namespace {
-
-/// The bundled tire on a coarse mesh at 3 kN on a flat road 1 mm into its unloaded tread:
-/// model, data, contact and the static state, for the tests below.
-struct PressedTire {
-  TireDescription tire;
-  TireModel<Element> model;
-  TireData<Element> data;
-  contact::ContactModel<Law> contact_model;
-  contact::ContactData contact_data;
-  InflationResult inflated;
-
-  PressedTire(std::size_t segments, std::size_t sections)
-      : tire(bundled_tire(segments, sections)), model(make_tire_model<Element>(tire, no_gravity())), data(model),
-        contact_model(contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact))),
-        contact_data(contact_model.layout), inflated(inflated_equilibrium(model, data)) {}
-  static TireOptions no_gravity() {
-    TireOptions options;
-    options.gravity.setZero();
-    return options;
-  }
-  double overall_radius() const { return 0.5 * tire.tread.overall_diameter; }
-};
-
-} // namespace
 
 TEST_CASE("road contact: the same tire on a flat OBJ mesh gives the flat road's equilibrium", "[tire][contact][slow]") {
   PressedTire pressed(12, 24);
