@@ -399,12 +399,16 @@ private:
       const double* d = damping.valuePtr();
       const double* k = stiffness.valuePtr();
       const auto change_at = [&](int at) { return m[at] + c_v * d[at] + c_q * k[at]; };
-      // One pass over the pattern: which coordinates the change couples strongly.
-      std::vector<char> in_block(static_cast<std::size_t>(n_), 0);
+      // One pass over the pattern: which coordinates the change couples strongly, and which
+      // columns it touches at all (the few near the road: the passes below visit only those).
+      std::vector<char> in_block(static_cast<std::size_t>(n_), 0), changed(static_cast<std::size_t>(n_), 0);
+      Eigen::Index change_count = 0;
       for (int column = 0; column < static_cast<int>(n_); ++column)
         for (int at = column_starts[column]; at < column_starts[column + 1]; ++at) {
           const double e = change_at(at);
           if (e == 0.0) continue;
+          changed[static_cast<std::size_t>(column)] = 1;
+          ++change_count;
           const int row = rows[at];
           if (std::abs(e) > tau * std::sqrt(newton_diagonal_[row] * newton_diagonal_[column]))
             in_block[static_cast<std::size_t>(row)] = in_block[static_cast<std::size_t>(column)] = 1;
@@ -421,9 +425,10 @@ private:
       // E's rows in B (all that correct_locally needs of it) and (S + E)_BB, both built column
       // by column in order: S's rows are sorted in each column and block_index keeps their order.
       local_change_.resize(size, n_);
-      local_change_.reserve(static_cast<Eigen::Index>(newton_.nonZeros() / 4));
+      local_change_.reserve(change_count);
       for (int column = 0; column < static_cast<int>(n_); ++column) {
         local_change_.startVec(column);
+        if (!changed[static_cast<std::size_t>(column)]) continue;
         for (int at = column_starts[column]; at < column_starts[column + 1]; ++at) {
           const int row = block_index[static_cast<std::size_t>(rows[at])];
           if (row < 0) continue;
