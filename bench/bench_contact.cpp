@@ -7,7 +7,7 @@
 //      settling), at the default mesh and at a mesh of about 3 000 coordinates.
 //
 //   cmake --build --preset release --target bench_contact
-//   ./build/release/bench/bench_contact [rolling s (0.02)] [drop s (0.1)] [--runs ga1,ga2,...] [--step H] ...
+//   ./build/release/bench/bench_contact [rolling s (0.2)] [drop s (0.1)] [--runs ga1,ga2,...] [--step H] ...
 //   (--help lists the options)
 
 #include <chrono>
@@ -67,6 +67,17 @@ void print_run(const char* what, const System& system, double duration, double w
               "factorizations  | N %7.1f N  Fx %7.1f N  %4zu bristles in contact\n",
               what, static_cast<long>(system.size()), wall / duration, s.steps, s.newton_iterations,
               s.jacobian_evaluations, s.factorizations, totals.normal_force, totals.force.x(), totals.bristles_in_contact);
+  const double timed = s.residual_seconds + s.jacobian_seconds + s.factorization_seconds + s.solve_seconds +
+                       s.local_seconds;
+  if (timed > 0.0)  // generalized-alpha's phase timers, per simulated second
+    std::printf("  s per simulated s: residuals %.1f (%.2f ms each), Jacobians %.1f, factorisations %.1f, solves %.1f "
+                "(%.2f ms each), local correction %.1f, other %.1f\n",
+                s.residual_seconds / duration,
+                s.residual_evaluations > 0 ? 1e3 * s.residual_seconds / static_cast<double>(s.residual_evaluations) : 0.0,
+                s.jacobian_seconds / duration, s.factorization_seconds / duration, s.solve_seconds / duration,
+                s.newton_iterations > 0 ? 1e3 * s.solve_seconds / static_cast<double>(s.newton_iterations) : 0.0,
+                s.local_seconds / duration, (wall - timed) / duration);
+  if (s.symmetric_reuses > 0) std::printf("  symmetry cache: %lld steps with a matrix turned by whole sections\n", s.symmetric_reuses);
   if (s.local_factorizations > 0)
     std::printf("  local correction: %lld blocks, mean size %.0f coordinates\n", s.local_factorizations,
                 static_cast<double>(s.local_coordinates) / static_cast<double>(s.local_factorizations));
@@ -180,8 +191,11 @@ void dump_newton_matrix(const TireDescription& tire, const char* path) {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IONBF, 0);  // every line as soon as it is measured
   CLI::App app{"fetire contact benchmark: free rolling at 10 m/s under 3 kN, 200 kg drop"};
-  double rolling_time = 0.02, drop_time = 0.1;
-  std::vector<std::string> runs{"ga1", "ga2", "ga-renew", "ida", "cvode", "drop", "drop-small"};
+  // One revolution of the wheel (2 pi 0.32 m / 10 m/s): the default integrator's Newton matrices
+  // by phase are made in its first section and serve the rest. IDA, CVODE and the run with a new
+  // matrix at every step take 10 to 100 times as long: ask for them with --runs (and 0.02 s).
+  double rolling_time = 0.2, drop_time = 0.1;
+  std::vector<std::string> runs{"ga1", "ga2", "drop", "drop-small"};
   std::string dump_path;
   integrate::GeneralizedAlphaOptions alpha = rig::rolling_integrator();  // the rig's, the default
   int sundials_keep = 10;
@@ -189,7 +203,7 @@ int main(int argc, char** argv) {
   app.add_option("drop_time", drop_time, "simulated seconds of the drop")->capture_default_str();
   app.add_option("--runs", runs,
                  "which runs: ga1 ga2 (generalized-alpha, 1 / 2 threads), ga-renew (a new Newton matrix every "
-                 "step), ida, cvode, drop (default mesh), drop-small (16 x 36)")
+                 "step), ida, cvode (slow: give a short rolling time), drop (default mesh), drop-small (16 x 36)")
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--step", alpha.step, "generalized-alpha step, s")->capture_default_str();
@@ -204,6 +218,13 @@ int main(int argc, char** argv) {
   app.add_option("--local-threshold", alpha.local_correction_threshold,
                  "generalized-alpha: local correction of the kept matrix where the contact changed it by more than "
                  "this fraction of its diagonal (0: off)")
+      ->capture_default_str();
+  app.add_option("--symmetry-cache", alpha.symmetry_cache_size,
+                 "generalized-alpha: keep up to N Newton matrices by the wheel's phase (section angle) and reuse them "
+                 "turned by whole sections (0: off)")
+      ->capture_default_str();
+  app.add_option("--phase-tolerance", alpha.symmetry_phase_tolerance,
+                 "symmetry cache: largest phase difference (in sections) from a kept matrix's phase")
       ->capture_default_str();
   app.add_option("--local-region", local_region_distance,
                  "local correction: elements within this distance of the road (plus their bristles' reach), m")
@@ -221,6 +242,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-friction", [](std::int64_t) { friction_on = false; }, "normal contact only");
   app.add_option("--dump", dump_path, "only write the Newton matrix of the pressed tire (Matrix Market) and stop");
   CLI11_PARSE(app, argc, argv);
+  // The local correction and the symmetry cache exclude each other: asking for the first turns
+  // the rig's default cache off unless --symmetry-cache was given.
+  if (alpha.local_correction_threshold > 0.0 && app.count("--symmetry-cache") == 0) alpha.symmetry_cache_size = 0;
 
   TireDescription tire = io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json");
   if (segments > 0) tire.mesh.segments = segments;
@@ -232,9 +256,9 @@ int main(int argc, char** argv) {
   std::printf("bundled tire %s, mesh %zu x %zu; compiled for %s\n", tire.name.c_str(), tire.mesh.segments,
               tire.mesh.sections, fetire::bench::instruction_set());
   char setting[128];
-  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f anderson %d local %.2g", alpha.step,
+  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f anderson %d local %.2g cache %d", alpha.step,
                 alpha.keep_decomposition_steps, alpha.refactor_convergence_rate, alpha.anderson_depth,
-                alpha.local_correction_threshold);
+                alpha.local_correction_threshold, alpha.symmetry_cache_size);
   integrate::GeneralizedAlphaOptions renew = alpha;
   renew.keep_decomposition_steps = 1;
   integrate::IdaOptions ida;

@@ -267,6 +267,10 @@ int main(int argc, char** argv) {
                   "generalized-alpha: correct a kept Newton matrix near the road where it changed by more than this "
                   "fraction of its diagonal (0: off)")
       ->capture_default_str();
+  rig->add_option("--symmetry-cache", rig_command.symmetry_cache,
+                  "generalized-alpha: Newton matrices kept by the wheel's phase and reused turned by whole sections "
+                  "(default: 8, or 0 with --local-correction; 0: off)")
+      ->check(CLI::Range(0, 64));
   rig->add_option("--n-s", rig_command.segments, "profile segments n_s (default: the tire file's)")
       ->check(CLI::Range(1, 10000));
   rig->add_option("--n-alpha", rig_command.sections, "sections round the wheel n_alpha (default: the tire file's)")

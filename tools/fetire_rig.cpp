@@ -99,6 +99,9 @@ rig::SeriesOptions series_options(const RigCommand& c) {
   o.integrator.rho_infinity = c.rho_infinity;
   o.integrator.keep_decomposition_steps = c.keep_steps;
   o.integrator.local_correction_threshold = c.local_correction;
+  // The two ways of reusing a Newton matrix exclude each other: the local correction wins.
+  o.integrator.symmetry_cache_size =
+      c.symmetry_cache >= 0 ? c.symmetry_cache : (c.local_correction > 0.0 ? 0 : o.integrator.symmetry_cache_size);
   o.turn.integrator = o.integrator;
   return o;
 }
@@ -156,6 +159,7 @@ std::optional<rig::HubCoupling> hub_coupling(const RigCommand& c) {
          a.integrator.step == b.integrator.step && a.integrator.rho_infinity == b.integrator.rho_infinity &&
          a.integrator.keep_decomposition_steps == b.integrator.keep_decomposition_steps &&
          a.integrator.local_correction_threshold == b.integrator.local_correction_threshold &&
+         a.integrator.symmetry_cache_size == b.integrator.symmetry_cache_size &&
          a.turn.integrator.step == b.turn.integrator.step;
 }
 
@@ -260,6 +264,7 @@ std::string first_difference(const io::RigResultInfo& file, const rig::SeriesOpt
       differ("--keep-steps", was.integrator.keep_decomposition_steps, now.integrator.keep_decomposition_steps, 1.0, "") ||
       differ("--local-correction", was.integrator.local_correction_threshold,
              now.integrator.local_correction_threshold, 1.0, "") ||
+      differ("--symmetry-cache", was.integrator.symmetry_cache_size, now.integrator.symmetry_cache_size, 1.0, "") ||
       differ("--step (standing turn)", was.turn.integrator.step, now.turn.integrator.step, 1.0, " s") ||
       differ("--rho-infinity (standing turn)", was.turn.integrator.rho_infinity, now.turn.integrator.rho_infinity, 1.0,
              "") ||

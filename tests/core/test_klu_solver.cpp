@@ -107,6 +107,54 @@ TEST_CASE("KLU solves random sparse unsymmetric systems as a dense LU does, and 
   CHECK(solver.full_factorizations() + solver.refactorizations() == 8);
 }
 
+TEST_CASE("a solver analysed like another (analyze_like) takes its ordering: the same factors and solutions",
+          "[core][fast]") {
+  std::mt19937 random(5);
+  // 120 random (AMD) and a 50 x 50 grid's five-point pattern (METIS, from
+  // KluSolver::metis_min_size on), diagonally dominant there.
+  for (const int n : {120, 2500}) {
+    SparseMatrix a;
+    if (n < KluSolver::metis_min_size) {
+      a = random_pattern(n, random);
+      randomise(a, random);
+    } else {
+      std::vector<Eigen::Triplet<double, int>> entries;
+      std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+      for (int i = 0; i < 50; ++i)
+        for (int j = 0; j < 50; ++j) {
+          const int k = 50 * i + j;
+          entries.emplace_back(k, k, 5.0);
+          if (i > 0) entries.emplace_back(k, k - 50, uniform(random));
+          if (i < 49) entries.emplace_back(k, k + 50, uniform(random));
+          if (j > 0) entries.emplace_back(k, k - 1, uniform(random));
+          if (j < 49) entries.emplace_back(k, k + 1, uniform(random));
+        }
+      a.resize(n, n);
+      a.setFromTriplets(entries.begin(), entries.end());
+      a.makeCompressed();
+    }
+    KluSolver first;
+    first.analyze(a);
+    REQUIRE(first.factorize(a));
+    KluSolver second;
+    second.analyze_like(first);
+    CHECK(second.analyzed());
+    CHECK(second.metis_ordered() == (n >= KluSolver::metis_min_size));
+    CHECK(first.metis_ordered() == second.metis_ordered());
+    REQUIRE(second.factorize(a));
+    CHECK(second.factor_nonzeros() == first.factor_nonzeros());
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    Eigen::VectorXd b(n);
+    for (auto& x : b) x = uniform(random);
+    Eigen::VectorXd x_first = b, x_second = b;
+    first.solve(x_first);
+    second.solve(x_second);
+    CHECK((x_first - x_second).cwiseAbs().maxCoeff() == 0.0);
+  }
+  KluSolver fresh, other;
+  fetire::test::require_argument_error([&] { other.analyze_like(fresh); }, {"analyze_like", "analysed"});
+}
+
 TEST_CASE("a refactorisation whose pivot order does not suit the new values is redone with fresh pivots",
           "[core][fast]") {
   std::mt19937 random(5);

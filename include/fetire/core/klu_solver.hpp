@@ -191,6 +191,30 @@ public:
     }
   }
 
+  /// Analyses the same pattern as `analysed` with its ordering (klu_analyze_given with its
+  /// final permutations P and Q: no fill-reducing ordering is computed again), so that several
+  /// solvers for matrices of one pattern order it once. Forgets any factorisation.
+  /// \throws ArgumentError when `analysed` has not been analysed; as analyze otherwise.
+  void analyze_like(const KluSolver& analysed) {
+    require_argument(analysed.analyzed_, "KluSolver::analyze_like: analysed.analyzed()", false,
+                     "a solver that has analysed its pattern");
+    release();
+    n_ = analysed.n_;
+    column_starts_ = analysed.column_starts_;
+    row_indices_ = analysed.row_indices_;
+    ordering_ = analysed.ordering_;
+    metis_ordered_ = analysed.metis_ordered_;
+    analyzed_ = true;
+    if (n_ == 0) return;
+    symbolic_ = klu_analyze_given(n_, column_starts_.data(), row_indices_.data(), analysed.symbolic_->P,
+                                  analysed.symbolic_->Q, &common_);
+    if (symbolic_ == nullptr) {
+      analyzed_ = false;
+      check_status("klu_analyze_given");
+      throw Error("KluSolver::analyze_like: klu_analyze_given failed (" + status_name(common_.status) + ")");
+    }
+  }
+
   /// Factorises `values` (klu_factor the first time, klu_refactor with the same pivot order
   /// later, with the checks and the fallback of the file comment).
   /// \param values the analysed pattern exactly (same size, column starts and row indices)

@@ -19,6 +19,7 @@
 /// Derivations, options and citations: docs/theory/integrators.md.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <iomanip>
@@ -40,6 +41,21 @@
 #include "fetire/integrate/second_order_system.hpp"
 
 namespace fetire::integrate {
+
+namespace detail {
+/// Adds the wall time from its construction to its destruction to `total` (s).
+class PhaseTimer {
+public:
+  explicit PhaseTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+} // namespace detail
 
 /// Which member of the alpha family.
 enum class AlphaScheme {
@@ -113,6 +129,16 @@ struct GeneralizedAlphaOptions {
   /// solve with the updated matrix restricted to B after each solve with S;
   /// docs/theory/integrators.md "Local correction".
   double local_correction_threshold = 0.0;
+  /// Newton matrices kept by symmetry phase, for a SymmetricSystem (0: off; not with the local
+  /// correction). Up to this many factorised matrices are kept with the phase p_f at which they
+  /// were made; a step at phase p uses the one with p - p_f nearest an integer k, within
+  /// `symmetry_phase_tolerance`, carried over by the system's map (T_k S T_k^T, solved as
+  /// T_k S^-1 T_-k). On a tire rolling steadily (its Newton matrix changing only as the patch
+  /// moves through the mesh) a few matrices then serve every section; a matrix is renewed only
+  /// when Newton converges slowly with it or the step changed (keep_decomposition_steps does not
+  /// apply); docs/theory/integrators.md "Newton matrices by symmetry phase".
+  int symmetry_cache_size = 0;
+  double symmetry_phase_tolerance = 0.1;  ///< in periods of the symmetry, (0, 0.5]
   double safety = 0.9;               ///< adaptive: new step = safety * h * error^(-1/3)
   double max_step_growth = 2.0;      ///< adaptive: largest growth factor after a step
   double min_step_growth = 1.2;      ///< adaptive: smaller growth is not taken (keeps the factorisation valid)
@@ -211,6 +237,8 @@ public:
     h_ = options_.step;
     factorization_valid_ = false;
     rate_factor_ = 20.0;
+    cache_.clear();
+    current_ = -1;
     initial_accelerations();
     a_ = q_ddot_;
   }
@@ -249,6 +277,17 @@ private:
                      "in [0, 20]");
     require_argument(o.local_correction_threshold >= 0.0 && std::isfinite(o.local_correction_threshold),
                      "local_correction_threshold", o.local_correction_threshold, ">= 0 (0: off)");
+    require_argument(o.symmetry_cache_size >= 0 && o.symmetry_cache_size <= 64, "symmetry_cache_size",
+                     o.symmetry_cache_size, "in [0, 64] (0: off)");
+    require_argument(o.symmetry_phase_tolerance > 0.0 && o.symmetry_phase_tolerance <= 0.5,
+                     "symmetry_phase_tolerance", o.symmetry_phase_tolerance, "in (0, 0.5] periods");
+    require_argument(o.symmetry_cache_size == 0 || o.local_correction_threshold == 0.0, "symmetry_cache_size",
+                     o.symmetry_cache_size, "0 with the local correction (local_correction_threshold > 0)");
+    require_argument(o.symmetry_cache_size == 0 || o.keep_decomposition_steps > 0, "symmetry_cache_size",
+                     o.symmetry_cache_size, "0 with full Newton (keep_decomposition_steps = 0)");
+    if constexpr (!SymmetricSystem<System>)
+      require_argument(o.symmetry_cache_size == 0, "symmetry_cache_size", o.symmetry_cache_size,
+                       "0: the system has no symmetry (integrate/second_order_system.hpp, SymmetricSystem)");
     if constexpr (!LocalJacobianSystem<System>)
       require_argument(o.local_correction_threshold == 0.0, "local_correction_threshold", o.local_correction_threshold,
                        "0: the system has no local Jacobians (integrate/second_order_system.hpp, LocalJacobianSystem)");
@@ -359,13 +398,22 @@ private:
       cause = "the Jacobian is not finite";
       return false;
     }
-    const bool factorized = solver_.factorize(newton_);
+    bool factorized = false;
+    {
+      detail::PhaseTimer timer(statistics_.factorization_seconds);
+      factorized = cached_matrix_for_factorization().factorize(newton_);
+    }
     ++statistics_.factorizations;
     if (!factorized) {
       cause = "the Newton matrix is singular (" + solver_.last_error() + ")";
       return false;
     }
     factorization_valid_ = true;
+    if (current_ >= 0 && options_.symmetry_cache_size > 0) {
+      CachedMatrix& entry = cache_[static_cast<std::size_t>(current_)];
+      entry.valid = true;
+      entry.step = h;
+    }
     if (options_.local_correction_threshold > 0.0) newton_diagonal_ = newton_.diagonal().cwiseAbs();
     factorization_step_ = h;
     steps_since_factorization_ = 0;
@@ -381,6 +429,7 @@ private:
   void prepare_local_correction(double t, double c_v, double c_q) {
     if constexpr (LocalJacobianSystem<System>) {
       if (options_.local_correction_threshold == 0.0 || !factorization_valid_) return;
+      detail::PhaseTimer timer(statistics_.local_seconds);
       try {
         system_.evaluate_local_change(t, q_hat_, v_hat_, q_ddot_);
       } catch (const NumericalError&) {
@@ -463,10 +512,85 @@ private:
   /// updated matrix, r - (S + E) delta = -E delta, solved with (S + E)_BB and added on B
   /// (a multiplicative two-level step).
   void correct_locally() {
+    detail::PhaseTimer timer(statistics_.local_seconds);
     local_rhs_ = -(local_change_ * delta_);  // local_change_ holds E's rows in B
     local_solver_.solve(local_rhs_);
     for (std::size_t k = 0; k < local_coordinates_.size(); ++k)
       delta_[local_coordinates_[k]] += local_rhs_[static_cast<Eigen::Index>(k)];
+  }
+
+  /// The cached matrix for a step at `phase` (symmetry_cache_size > 0): the one made at the
+  /// step h (within refactor_step_change) whose phase differs from it by nearly an integer k,
+  /// the nearest; true, with it current and shifted by k, when it is within the tolerance.
+  bool choose_cached_matrix(double phase, double h) {
+    int best = -1;
+    double best_distance = options_.symmetry_phase_tolerance;
+    for (std::size_t i = 0; i < cache_.size(); ++i) {
+      const CachedMatrix& entry = cache_[i];
+      if (!entry.valid || std::abs(h / entry.step - 1.0) > options_.refactor_step_change) continue;
+      const double offset = phase - entry.phase;
+      const double distance = std::abs(offset - std::round(offset));
+      if (distance <= best_distance) {
+        best = static_cast<int>(i);
+        best_distance = distance;
+      }
+    }
+    if (best < 0) return false;
+    CachedMatrix& entry = cache_[static_cast<std::size_t>(best)];
+    current_ = attempt_entry_ = best;
+    current_shift_ = static_cast<int>(std::lround(phase - entry.phase));
+    entry.last_used = statistics_.steps;
+    rate_factor_ = entry.rate_factor;
+    rate_step_ = entry.rate_step;
+    factorization_valid_ = true;
+    if (current_shift_ != 0) ++statistics_.symmetric_reuses;
+    return true;
+  }
+
+  /// Where the next factorisation goes: solver_ without the cache; with it, the matrix this
+  /// attempt started with (it converged slowly), else a new entry, else the least recently used.
+  KluSolver& cached_matrix_for_factorization() {
+    if (options_.symmetry_cache_size == 0) return solver_;
+    std::size_t slot = 0;
+    if (attempt_entry_ >= 0) {
+      slot = static_cast<std::size_t>(attempt_entry_);
+    } else if (cache_.size() < static_cast<std::size_t>(options_.symmetry_cache_size)) {
+      cache_.emplace_back();
+      slot = cache_.size() - 1;
+      // The pattern is the one solver_ analysed (prepare_pattern): its ordering serves all.
+      cache_[slot].solver.analyze_like(solver_);
+    } else {
+      for (std::size_t i = 1; i < cache_.size(); ++i)
+        if (cache_[i].last_used < cache_[slot].last_used) slot = i;
+    }
+    CachedMatrix& entry = cache_[slot];
+    entry.valid = false;  // until the factorisation succeeds (factorize sets the rest)
+    entry.phase = std::isfinite(pending_phase_) ? pending_phase_ : 0.0;
+    entry.q = pending_q_;
+    entry.last_used = statistics_.steps;
+    current_ = attempt_entry_ = static_cast<int>(slot);
+    current_shift_ = 0;
+    return entry.solver;
+  }
+
+  /// x <- S^-1 x with the current Newton matrix: with the cache, T_k S_f^-1 T_-k x for the
+  /// matrix S_f made k periods of the symmetry ago.
+  void solve_newton(Eigen::VectorXd& x) {
+    if (options_.symmetry_cache_size == 0 || current_ < 0) {
+      solver_.solve(x);
+      return;
+    }
+    KluSolver& solver = cache_[static_cast<std::size_t>(current_)].solver;
+    if (current_shift_ == 0) {
+      solver.solve(x);
+      return;
+    }
+    if constexpr (SymmetricSystem<System>) {
+      const Eigen::VectorXd& reference = cache_[static_cast<std::size_t>(current_)].q;
+      system_.symmetry_map_residual(current_shift_, reference, x, shifted_);
+      solver.solve(shifted_);
+      system_.symmetry_map_correction(current_shift_, reference, shifted_, x);
+    }
   }
 
   /// One attempt at a step of size h; on success q_new_, v_new_, a_new_ hold the solution.
@@ -486,6 +610,13 @@ private:
                     steps_since_factorization_ >= options_.keep_decomposition_steps ||
                     std::abs(h / factorization_step_ - 1.0) > options_.refactor_step_change;
     if (h != rate_step_) rate_factor_ = 20.0;  // the last rate was measured at another step size
+    attempt_entry_ = -1;
+    if constexpr (SymmetricSystem<System>) {
+      if (options_.symmetry_cache_size > 0) {
+        const double phase = system_.symmetry_phase(t_new, q_hat_);
+        if (std::isfinite(phase)) refactor = !choose_cached_matrix(phase, h);
+      }
+    }
     local_ready_ = false;
     if (!refactor) prepare_local_correction(t_new, c_v, c_q);
     for (bool restarted = false;; restarted = true) {  // once more from the predictor with a new matrix
@@ -502,6 +633,7 @@ private:
       for (int k = 0; k < options_.max_newton_iterations; ++k, ++m) {
         const bool with_jacobians = refactor;
         try {
+          detail::PhaseTimer timer(with_jacobians ? statistics_.jacobian_seconds : statistics_.residual_seconds);
           system_.evaluate(t_new, q_new_, v_new_, a_new_, with_jacobians);
         } catch (const NumericalError& e) {
           // A failed evaluation with Jacobians may have left the system's stored ones half new:
@@ -512,6 +644,12 @@ private:
         }
         ++(with_jacobians ? statistics_.jacobian_evaluations : statistics_.residual_evaluations);
         if (with_jacobians) {
+          if constexpr (SymmetricSystem<System>) {
+            if (options_.symmetry_cache_size > 0) {
+              pending_phase_ = system_.symmetry_phase(t_new, q_new_);
+              pending_q_ = q_new_;
+            }
+          }
           if (!factorize(h, c_v, c_q, cause)) return false;
           refactor = !keep;  // full Newton: a new matrix at every iteration
           fresh = true;
@@ -524,7 +662,10 @@ private:
           return false;
         }
         delta_ = residual;
-        solver_.solve(delta_);
+        {
+          detail::PhaseTimer timer(statistics_.solve_seconds);
+          solve_newton(delta_);
+        }
         if (local_ready_) correct_locally();
         update_ = -delta_;
         if (options_.anderson_depth > 0) anderson_.accelerate(a_new_, weight_, update_);
@@ -568,7 +709,13 @@ private:
         const bool judged = options_.anderson_depth == 0 || m >= 2;
         if (!fresh && judged && rate > options_.refactor_convergence_rate) refactor = true;
       }
-      if (converged) return true;
+      if (converged) {
+        if (current_ >= 0) {
+          cache_[static_cast<std::size_t>(current_)].rate_factor = rate_factor_;
+          cache_[static_cast<std::size_t>(current_)].rate_step = rate_step_;
+        }
+        return true;
+      }
       if (fresh || restarted) {
         cause = newton_cause;
         return false;
@@ -610,6 +757,18 @@ private:
   std::vector<int> local_coordinates_;
   KluSolver local_solver_{KluOrdering::amd};
   bool local_ready_ = false;
+  // Newton matrices by symmetry phase (symmetry_cache_size > 0).
+  struct CachedMatrix {
+    KluSolver solver;
+    Eigen::VectorXd q;  // the coordinates it was made at
+    bool valid = false;
+    double phase = 0.0, step = 0.0, rate_factor = 20.0, rate_step = 0.0;
+    long long last_used = 0;
+  };
+  std::vector<CachedMatrix> cache_;
+  int current_ = -1, attempt_entry_ = -1, current_shift_ = 0;
+  double pending_phase_ = 0.0;
+  Eigen::VectorXd pending_q_, shifted_;
   bool pattern_ready_ = false, factorization_valid_ = false;
   double factorization_step_ = 0.0, rate_factor_ = 20.0, rate_step_ = 0.0, last_error_norm_ = 0.0;
   int steps_since_factorization_ = 0;

@@ -38,7 +38,14 @@ struct IntegratorStatistics {
   long long newton_iterations = 0;
   long long local_factorizations = 0;  ///< generalized-alpha's local correction: factorisations of the corrected block
   long long local_coordinates = 0;     ///< the sum of those blocks' sizes (mean = / local_factorizations)
+  long long symmetric_reuses = 0;      ///< generalized-alpha's symmetry cache: steps with a matrix made at another phase, shifted
   double last_step = 0.0;              ///< size of the last accepted step, s
+  /// Wall time by phase (generalized-alpha only; zero for the SUNDIALS integrators), s: the
+  /// system's evaluations without and with Jacobians, the Newton matrix's assembly and
+  /// factorisation, its solves, and the local correction (the system's local change, the
+  /// block's selection and factorisation, and its solves).
+  double residual_seconds = 0.0, jacobian_seconds = 0.0, factorization_seconds = 0.0, solve_seconds = 0.0,
+         local_seconds = 0.0;
 };
 
 /// An integration that cannot go on: where and why. The integrator's state stays at its

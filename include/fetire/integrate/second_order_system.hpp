@@ -18,6 +18,7 @@
 /// | `s.coordinate_is_angle(k)` | true for rotational coordinates (rad), whose tolerances are scaled by the "accuracy weight for rotational DOFs" (33.3.4) |
 /// | optional: `s.evaluate_with_mass(t, q, q_dot, q_ddot)` | F and M only (not dF/dq, dF/dq_dot): used when present by integrators that need M at every right-hand side (CVODE's ODE form) |
 /// | optional: `s.evaluate_local_change(t, q, q_dot, q_ddot)`, `s.local_mass_change()`, `s.local_jacobian_qdot_change()`, `s.local_jacobian_q_change()` | the change of M, dF/dq_dot and dF/dq since the last `evaluate` with Jacobians, on the part of the system where they change fast (the tire: its elements near the road, where the contact patch moves through the mesh), zero elsewhere, in the pattern of jacobian_q(): used when present by generalized-alpha's local correction of a kept Newton matrix (LocalJacobianSystem) |
+/// | optional: `s.symmetry_phase(t, q)`, `s.symmetry_map_residual(k, q_ref, in, out)`, `s.symmetry_map_correction(k, q_ref, in, out)` | a system whose equations are invariant under a discrete symmetry (the tire: turned by a section angle, its sections relabelled): its place in the cycle in periods (the spin angle over the section angle; NaN when it has no symmetry); a residual of the state q_ref moved on by k periods carried back to q_ref (out = Psi^-1 in), and a correction of q_ref carried to the moved state (out = DPhi in), so that a Newton matrix S made at q_ref serves the moved state as DPhi S^-1 Psi^-1. Used when present by generalized-alpha's Newton matrices by symmetry phase (SymmetricSystem) |
 ///
 /// `evaluate` may throw fetire::NumericalError for a state it cannot evaluate (an element
 /// frame that does not converge); integrators treat that as a failed step attempt (shorter
@@ -56,5 +57,15 @@ concept LocalJacobianSystem =
       { cs.local_jacobian_qdot_change() } -> std::convertible_to<const SparseMatrix&>;
       { cs.local_jacobian_q_change() } -> std::convertible_to<const SparseMatrix&>;
     };
+
+/// A SecondOrderSystem with a discrete symmetry (see the table above): generalized-alpha may
+/// reuse a Newton matrix made at phase p at any phase p + k, k an integer.
+template <typename S>
+concept SymmetricSystem = SecondOrderSystem<S> && requires(const S& cs, double t, const Eigen::VectorXd& v,
+                                                          Eigen::VectorXd& out, int k) {
+  { cs.symmetry_phase(t, v) } -> std::convertible_to<double>;
+  cs.symmetry_map_residual(k, v, v, out);
+  cs.symmetry_map_correction(k, v, v, out);
+};
 
 } // namespace fetire::integrate

@@ -93,6 +93,7 @@ inline nlohmann::ordered_json integrator_json(const integrate::GeneralizedAlphaO
   j["rho_infinity"] = o.rho_infinity;
   j["keep_decomposition_steps"] = o.keep_decomposition_steps;
   j["local_correction_threshold"] = o.local_correction_threshold;
+  j["symmetry_cache_size"] = o.symmetry_cache_size;
   return j;
 }
 
@@ -154,12 +155,16 @@ inline void read_slip_program(const JsonReader& j, rig::SlipProgram& p, const ch
 }
 
 inline void read_integrator(const JsonReader& j, integrate::GeneralizedAlphaOptions& o) {
-  j.only_keys({"step_s", "rho_infinity", "keep_decomposition_steps", "local_correction_threshold"});
+  j.only_keys({"step_s", "rho_infinity", "keep_decomposition_steps", "local_correction_threshold",
+               "symmetry_cache_size"});
   o.step = j["step_s"].positive();
   o.rho_infinity = j["rho_infinity"].number_in(0.0, 1.0);
   o.keep_decomposition_steps = static_cast<int>(j["keep_decomposition_steps"].integer_in(0, 1000000));
   // Absent in files written before the local correction existed: it was off.
   o.local_correction_threshold = j.has("local_correction_threshold") ? j["local_correction_threshold"].number_in(0.0, 1e6) : 0.0;
+  // Absent in files written before the Newton matrices by symmetry phase: none were kept.
+  o.symmetry_cache_size =
+      j.has("symmetry_cache_size") ? static_cast<int>(j["symmetry_cache_size"].integer_in(0, 64)) : 0;
 }
 
 } // namespace detail

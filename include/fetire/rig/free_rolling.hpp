@@ -40,6 +40,9 @@ inline integrate::GeneralizedAlphaOptions rolling_integrator() {
   alpha.keep_decomposition_steps = 10;
   alpha.anderson_depth = 4;
   alpha.refactor_convergence_rate = 0.6;
+  // Newton matrices kept by the wheel's phase and reused turned by whole sections: on the
+  // rolling tire a few serve the whole revolution (docs/theory/integrators.md).
+  alpha.symmetry_cache_size = 8;
   return alpha;
 }
 

@@ -11,6 +11,7 @@
 /// the wheel's coordinates (every node and the rim); this class maps both to the system's, so
 /// that a test reads the same in either form.
 
+#include <limits>
 #include <optional>
 #include <utility>
 
@@ -71,6 +72,19 @@ public:
   }
   const SparseMatrix& local_jacobian_q_change() const {
     return visit([](const auto& s) -> const SparseMatrix& { return s.local_jacobian_q_change(); });
+  }
+  /// The wheel's rotational symmetry (integrate::SymmetricSystem, tire::TireSystem's): with the
+  /// direct hub only (NaN phase through the hub coupling, whose bushing is not part of the map).
+  double symmetry_phase(double t, const VectorX& q) const {
+    return direct_ ? direct_->symmetry_phase(t, q) : std::numeric_limits<double>::quiet_NaN();
+  }
+  void symmetry_map_residual(int k, const VectorX& q_reference, const VectorX& in, VectorX& out) const {
+    if (direct_) direct_->symmetry_map_residual(k, q_reference, in, out);
+    else out = in;
+  }
+  void symmetry_map_correction(int k, const VectorX& q_reference, const VectorX& in, VectorX& out) const {
+    if (direct_) direct_->symmetry_map_correction(k, q_reference, in, out);
+    else out = in;
   }
   void accept_step(double t, const VectorX& q, const VectorX& q_dot) {
     visit([&](auto& s) { s.accept_step(t, q, q_dot); });

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -166,6 +167,42 @@ public:
   /// The local region of evaluate_local_change: elements whose node box comes within this
   /// distance (plus 1.5 times their longest bristle) of the road, m.
   double local_region_distance = 0.03;
+  /// The wheel's rotational symmetry (integrate::SymmetricSystem): turned by one section angle
+  /// 2 pi / n_alpha about its axis, with every node's six coordinates moved to the next section
+  /// and their components rotated, the tire is the same (its elements are the same ring by
+  /// ring). The phase is the spin angle pi_y over the section angle (at time t for a held spin);
+  /// NaN when symmetry_enabled is false. The road, the tread pattern and the node angles'
+  /// second-order terms (the map rotates angle increments as vectors) break the symmetry a
+  /// little: the Newton matrices it maps are approximations, not the exact ones.
+  double symmetry_phase(double t, const VectorX& q) const {
+    if (!symmetry_enabled) return std::numeric_limits<double>::quiet_NaN();
+    double angle = support_.pose[4];
+    if (!support_.held[4]) {
+      const int spin = model_.rim_first() + 4;
+      for (std::size_t k = selected_.size(); k-- > 0;)
+        if (selected_[k] == spin) angle = q[static_cast<Eigen::Index>(k)];
+    } else if (support_.motion[4]) {
+      angle = support_.motion[4](t).value;
+    }
+    return angle / model_.mesh.section_angle_step();
+  }
+  /// A residual of the state turned by k section angles (phase p + k) carried back to the
+  /// state q_reference (phase p), out = Psi_k^-1 in, and a correction of q_reference carried to
+  /// the turned state, out = DPhi_k in; with them the Newton matrix made at q_reference serves the
+  /// turned state: S' = Psi_k S DPhi_k^-1, S'^-1 r = DPhi_k S^-1 Psi_k^-1 r. Turning moves section
+  /// s + k of q_reference to section s and rotates its node components back by k section angles,
+  /// R = R_y(k alpha): u' = R^T u, and the nodes' rotations relative to the rim A(pi') = R^T A(pi) R,
+  /// so that angle increments map as G(pi')^-1 R^T G(pi) and their generalised torques as
+  /// G(pi')^T R^T G(pi)^-T (G = angular_velocity_matrix_fixed). The rim's coordinates are unchanged.
+  void symmetry_map_residual(int k, const VectorX& q_reference, const VectorX& in, VectorX& out) const {
+    map_turned(k, q_reference, in, out, true);
+  }
+  /// See symmetry_map_residual.
+  void symmetry_map_correction(int k, const VectorX& q_reference, const VectorX& in, VectorX& out) const {
+    map_turned(k, q_reference, in, out, false);
+  }
+  /// Offer the rotational symmetry to the integrator (symmetry_phase returns NaN when false).
+  bool symmetry_enabled = true;
   const VectorX& residual() const { return residual_; }
   const SparseMatrix& jacobian_q() const { return whole_ ? data_.jacobian_q : jacobian_q_; }
   const SparseMatrix& jacobian_qdot() const { return whole_ ? data_.jacobian_qdot : jacobian_qdot_; }
@@ -287,6 +324,47 @@ private:
       const int column = system_index(rim + static_cast<int>(k));
       joint_diagonal_.emplace_back(k, static_cast<int>(detail::entry_index(pattern, column, column)));
     }
+  }
+
+  /// G(pi) (angular_velocity_matrix_fixed) of the 3-1-2 angles of a rotation matrix, from its
+  /// entries: A's column 1 is (-sin pi_z cos pi_x, cos pi_z cos pi_x, sin pi_x).
+  static Matrix3 rate_from_rotation(const Matrix3& a) {
+    const double cx = std::sqrt(a(0, 1) * a(0, 1) + a(1, 1) * a(1, 1)), sx = a(2, 1);
+    const double sz = -a(0, 1) / cx, cz = a(1, 1) / cx;
+    Matrix3 g;
+    g << cz, -sz * cx, 0.0, sz, cz * cx, 0.0, 0.0, sx, 1.0;
+    return g;
+  }
+
+  /// symmetry_map_residual (residual = true) and symmetry_map_correction.
+  void map_turned(int k, const VectorX& q_reference, const VectorX& in, VectorX& out, bool residual) const {
+    const auto& mesh = model_.mesh;
+    const auto sections = static_cast<long>(mesh.section_count);
+    const auto shift = static_cast<std::size_t>(((k % sections) + sections) % sections);
+    const Matrix3 turn = mesh.section_rotation(shift);  // R: section s to section s + k
+    out.resize(in.size());
+    const int rim = model_.rim_first();
+    out.tail(in.size() - rim) = in.tail(in.size() - rim);
+    for (std::size_t section = 0; section < mesh.section_count; ++section)
+      for (std::size_t point = 1; point < mesh.segment_count; ++point) {
+        const std::ptrdiff_t turned = mesh.node_first_coordinate[mesh.node_index(section, point)];
+        const std::ptrdiff_t source = mesh.node_first_coordinate[mesh.node_index(section + shift, point)];
+        // G and A of the source's angles (one sine and cosine each), and G of the turned ones from
+        // the turned rotation's entries (cos pi_x = |(a01, a11)|, column 1 = (-sz cx, cz cx, sx)).
+        const Vector3 angles(q_reference.segment<3>(source + 3));
+        const Matrix3 rotation = rotation_312(angles);
+        const Matrix3 rate = rate_from_rotation(rotation);
+        const Matrix3 turned_rate = rate_from_rotation(Matrix3(turn.transpose() * rotation * turn));
+        if (residual) {  // forces f = R f', torques G^T R G'^-T tau'
+          out.segment<3>(source) = turn * in.segment<3>(turned);
+          out.segment<3>(source + 3) =
+              rate.transpose() * (turn * turned_rate.transpose().partialPivLu().solve(Vector3(in.segment<3>(turned + 3))));
+        } else {  // u' = R^T u, pi' increments G'^-1 R^T G
+          out.segment<3>(turned) = turn.transpose() * in.segment<3>(source);
+          out.segment<3>(turned + 3) =
+              turned_rate.partialPivLu().solve(Vector3(turn.transpose() * (rate * in.segment<3>(source + 3))));
+        }
+      }
   }
 
   /// The held rim coordinates that move, at time t.
