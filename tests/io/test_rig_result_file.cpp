@@ -138,6 +138,8 @@ io::RigResultInfo sample_info() {
   o.integrator.rho_infinity = 0.7;
   o.integrator.keep_decomposition_steps = 5;
   o.integrator.local_correction_threshold = 0.02;
+  o.integrator.symmetry_cache_size = 0;  // not with the local correction
+  o.turn.integrator.symmetry_cache_size = 5;
   o.statics.shift = 2e-3;
   o.statics.yaw = 0.01;
   o.statics.load_step = 0.1;
@@ -245,6 +247,7 @@ TEST_CASE("rig result file: every field of a series and its settings survives wr
     CHECK(a.rho_infinity == a0.rho_infinity);
     CHECK(a.keep_decomposition_steps == a0.keep_decomposition_steps);
     CHECK(a.local_correction_threshold == a0.local_correction_threshold);
+    CHECK(a.symmetry_cache_size == a0.symmetry_cache_size);
   }
   CHECK(o.statics.shift == same(o0.statics.shift));
   CHECK(o.statics.yaw == same(o0.statics.yaw));
