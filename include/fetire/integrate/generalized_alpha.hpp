@@ -132,8 +132,8 @@ struct GeneralizedAlphaOptions {
   /// Newton matrices kept by symmetry phase, for a SymmetricSystem (0: off; not with the local
   /// correction). Up to this many factorised matrices are kept with the phase p_f at which they
   /// were made; a step at phase p uses the one with p - p_f nearest an integer k, within
-  /// `symmetry_phase_tolerance`, carried over by the system's map (T_k S T_k^T, solved as
-  /// T_k S^-1 T_-k). On a tire rolling steadily (its Newton matrix changing only as the patch
+  /// `symmetry_phase_tolerance`, carried over by the system's maps (solved as
+  /// DPhi_k S^-1 Psi_k^-1: the system's symmetry_map_correction and symmetry_map_residual). On a tire rolling steadily (its Newton matrix changing only as the patch
   /// moves through the mesh) a few matrices then serve every section; a matrix is renewed only
   /// when Newton converges slowly with it or the step changed (keep_decomposition_steps does not
   /// apply); docs/theory/integrators.md "Newton matrices by symmetry phase".
@@ -398,14 +398,15 @@ private:
       cause = "the Jacobian is not finite";
       return false;
     }
+    KluSolver& solver = cached_matrix_for_factorization();
     bool factorized = false;
     {
       detail::PhaseTimer timer(statistics_.factorization_seconds);
-      factorized = cached_matrix_for_factorization().factorize(newton_);
+      factorized = solver.factorize(newton_);
     }
     ++statistics_.factorizations;
     if (!factorized) {
-      cause = "the Newton matrix is singular (" + solver_.last_error() + ")";
+      cause = "the Newton matrix is singular (" + solver.last_error() + ")";
       return false;
     }
     factorization_valid_ = true;
@@ -573,8 +574,8 @@ private:
     return entry.solver;
   }
 
-  /// x <- S^-1 x with the current Newton matrix: with the cache, T_k S_f^-1 T_-k x for the
-  /// matrix S_f made k periods of the symmetry ago.
+  /// x <- S^-1 x with the current Newton matrix: with the cache, DPhi_k S_f^-1 Psi_k^-1 x for
+  /// the matrix S_f made k periods of the symmetry ago (at the coordinates it keeps).
   void solve_newton(Eigen::VectorXd& x) {
     if (options_.symmetry_cache_size == 0 || current_ < 0) {
       solver_.solve(x);
