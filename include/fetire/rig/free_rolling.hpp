@@ -32,7 +32,11 @@ namespace fetire::rig {
 /// (local_correction_threshold) is off: it makes free rolling 1.3-1.5 times faster (0.01: half
 /// the factorisations, a quarter to a half fewer iterations), but the whole rig series on the
 /// 12 x 60 mesh took 173 s with it against 145 s without (docs/benchmarks.md, "local
-/// correction"); `fetire rig --local-correction 0.01` turns it on.
+/// correction"); `fetire rig --local-correction 0.01` turns it on. Up to 8 Newton matrices are
+/// kept by the wheel's phase and reused turned by whole sections (symmetry_cache_size): on
+/// the rolling tire they serve the whole revolution, with 8 factorisations in 400 steps and
+/// 2.5 iterations per step on the benchmark (docs/benchmarks.md, "Newton matrices by symmetry
+/// phase"); `fetire rig --symmetry-cache 0` turns it off.
 inline integrate::GeneralizedAlphaOptions rolling_integrator() {
   integrate::GeneralizedAlphaOptions alpha;
   alpha.rho_infinity = 0.8;
