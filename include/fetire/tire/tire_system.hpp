@@ -171,16 +171,19 @@ public:
   /// 2 pi / n_alpha about its axis, with every node's six coordinates moved to the next section
   /// and their components rotated, the tire is the same (its elements are the same ring by
   /// ring). The phase is the spin angle pi_y over the section angle (at time t for a held spin);
-  /// NaN when symmetry_enabled is false. The road, the tread pattern and the node angles'
-  /// second-order terms (the map rotates angle increments as vectors) break the symmetry a
-  /// little: the Newton matrices it maps are approximations, not the exact ones.
+  /// NaN when symmetry_enabled is false. A road that is not flat, a tread pattern whose period
+  /// is not a whole number of sections, and the change of the state since a matrix was made
+  /// break the symmetry: the Newton matrices it carries over are then approximations.
   double symmetry_phase(double t, const VectorX& q) const {
     if (!symmetry_enabled) return std::numeric_limits<double>::quiet_NaN();
     double angle = support_.pose[4];
     if (!support_.held[4]) {
       const int spin = model_.rim_first() + 4;
-      for (std::size_t k = selected_.size(); k-- > 0;)
-        if (selected_[k] == spin) angle = q[static_cast<Eigen::Index>(k)];
+      for (std::size_t k = selected_.size(); k-- > 0;)  // the rim's coordinates come last
+        if (selected_[k] == spin) {
+          angle = q[static_cast<Eigen::Index>(k)];
+          break;
+        }
     } else if (support_.motion[4]) {
       angle = support_.motion[4](t).value;
     }
