@@ -234,8 +234,8 @@ int main(int argc, char** argv) {
   app.add_option("--n-alpha", sections, "rolling and drop: sections n_alpha (default: the tire file's)");
   app.add_option("--rtol", alpha.relative_tolerance, "generalized-alpha relative tolerance")->capture_default_str();
   app.add_option("--atol", alpha.absolute_tolerance, "generalized-alpha absolute tolerance, m")->capture_default_str();
-  app.add_option("--rotational-weight", alpha.rotational_accuracy_weight, "accuracy weight of angles (33.3.4)")
-      ->capture_default_str();
+  app.add_option("--rotational-weight", alpha.rotational_accuracy_weight,
+                 "accuracy weight of angles (33.3.4) of every run (default: the tire file's)");
   app.add_option("--rho", alpha.rho_infinity, "generalized-alpha spectral radius at infinity")->capture_default_str();
   app.add_option("--sundials-keep", sundials_keep, "IDA / CVODE: keep the factorisation up to N steps")
       ->capture_default_str();
@@ -249,6 +249,8 @@ int main(int argc, char** argv) {
   TireDescription tire = io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json");
   if (segments > 0) tire.mesh.segments = segments;
   if (sections > 0) tire.mesh.sections = sections;
+  // The manual's accuracy weight for rotational DOFs is a setting of the FE tire (33.3.4).
+  if (app.count("--rotational-weight") == 0) alpha.rotational_accuracy_weight = tire.fe_options.rotational_accuracy_weight;
   if (!dump_path.empty()) {
     dump_newton_matrix(tire, dump_path.c_str());
     return 0;
@@ -256,19 +258,21 @@ int main(int argc, char** argv) {
   std::printf("bundled tire %s, mesh %zu x %zu; compiled for %s\n", tire.name.c_str(), tire.mesh.segments,
               tire.mesh.sections, fetire::bench::instruction_set());
   char setting[128];
-  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f anderson %d local %.2g cache %d", alpha.step,
-                alpha.keep_decomposition_steps, alpha.refactor_convergence_rate, alpha.anderson_depth,
-                alpha.local_correction_threshold, alpha.symmetry_cache_size);
+  std::snprintf(setting, sizeof setting, "h %.1e keep %d rate %.2f anderson %d local %.2g cache %d angle weight %.2g",
+                alpha.step, alpha.keep_decomposition_steps, alpha.refactor_convergence_rate, alpha.anderson_depth,
+                alpha.local_correction_threshold, alpha.symmetry_cache_size, alpha.rotational_accuracy_weight);
   integrate::GeneralizedAlphaOptions renew = alpha;
   renew.keep_decomposition_steps = 1;
   integrate::IdaOptions ida;
   ida.relative_tolerance = 1e-4;
   ida.absolute_tolerance = 1e-6;
   ida.keep_decomposition_steps = sundials_keep;
+  ida.rotational_accuracy_weight = alpha.rotational_accuracy_weight;
   integrate::CvodeOptions cvode;
   static_cast<integrate::SundialsOptions&>(cvode) = ida;
   char sundials_setting[96];
-  std::snprintf(sundials_setting, sizeof sundials_setting, "rtol 1e-4 atol 1e-6 keep %d", sundials_keep);
+  std::snprintf(sundials_setting, sizeof sundials_setting, "rtol 1e-4 atol 1e-6 keep %d angle weight %.2g",
+                sundials_keep, ida.rotational_accuracy_weight);
   integrate::GeneralizedAlphaOptions drop_alpha;  // adaptive: the impact needs short steps, the fall none
   drop_alpha.rho_infinity = alpha.rho_infinity;
   drop_alpha.adaptive = true;
@@ -277,6 +281,7 @@ int main(int argc, char** argv) {
   drop_alpha.relative_tolerance = 1e-3;
   drop_alpha.absolute_tolerance = 1e-5;
   drop_alpha.keep_decomposition_steps = alpha.keep_decomposition_steps;
+  drop_alpha.rotational_accuracy_weight = alpha.rotational_accuracy_weight;
   try {
     for (const std::string& run : runs) {
       if (run == "ga1") free_rolling<integrate::GeneralizedAlpha>(tire, 1, rolling_time, alpha, setting);

@@ -60,6 +60,7 @@ struct RigCommand {
   double rho_infinity = 0.8;          ///< generalized-alpha spectral radius at infinite step
   int keep_steps = 10;                ///< a factorisation is kept up to this many steps
   double local_correction = 0.0;      ///< generalized-alpha's local correction threshold (0: off)
+  double rotational_weight = -1.0;    ///< accuracy weight for rotational DOFs (-1: the tire file's, 33.3.4)
   int symmetry_cache = -1;            ///< Newton matrices kept by the wheel's phase (-1: the rig's default; 0: off)
   std::size_t segments = 0;           ///< n_s; 0 keeps the tire file's
   std::size_t sections = 0;           ///< n_alpha; 0 keeps the tire file's

@@ -8,7 +8,7 @@
 #
 # The settings are a demonstration's: the 12 x 60 mesh (the rig tests' mesh; the tire file's
 # own is 24 x 60), slip levels every 2 % and 2 deg, each held 0.15 s (the manual's example
-# holds 0.3 s). About 5 minutes for the series on 2 cores (more with other work beside it), after a
+# holds 0.3 s). About 3 minutes for the series on 2 cores (more with other work beside it), after a
 # build of about 7.
 # Interrupted (Ctrl-C), the finished loads stay in rig-195_70R15/rig.json and
 #   bash tools/demo.sh --resume

@@ -267,6 +267,10 @@ int main(int argc, char** argv) {
                   "generalized-alpha: correct a kept Newton matrix near the road where it changed by more than this "
                   "fraction of its diagonal (0: off)")
       ->capture_default_str();
+  rig->add_option("--rotational-weight", rig_command.rotational_weight,
+                  "accuracy weight of the node angles in the integrator's norms, [0.01, 1] (33.3.4; default: the tire "
+                  "file's fe_options.rotational_accuracy_weight)")
+      ->check(CLI::Range(0.01, 1.0));
   rig->add_option("--symmetry-cache", rig_command.symmetry_cache,
                   "generalized-alpha: Newton matrices kept by the wheel's phase and reused turned by whole sections "
                   "(default: 8, or 0 with --local-correction; 0: off)")

@@ -77,8 +77,8 @@ private:
 
 // ---- settings ---------------------------------------------------------------------------------
 
-/// The series' settings of the command, in SI.
-rig::SeriesOptions series_options(const RigCommand& c) {
+/// The series' settings of the command, in SI; `fe` the tire file's finite-element options.
+rig::SeriesOptions series_options(const RigCommand& c, const FeOptions& fe) {
   rig::SeriesOptions o;
   o.loads.clear();
   for (const double kN : c.loads_kN) o.loads.push_back(1e3 * kN);
@@ -99,6 +99,8 @@ rig::SeriesOptions series_options(const RigCommand& c) {
   o.integrator.rho_infinity = c.rho_infinity;
   o.integrator.keep_decomposition_steps = c.keep_steps;
   o.integrator.local_correction_threshold = c.local_correction;
+  // The manual's accuracy weight for rotational DOFs is a setting of the FE tire (33.3.4).
+  o.integrator.rotational_accuracy_weight = c.rotational_weight > 0.0 ? c.rotational_weight : fe.rotational_accuracy_weight;
   // The two ways of reusing a Newton matrix exclude each other: the local correction wins.
   o.integrator.symmetry_cache_size =
       c.symmetry_cache >= 0 ? c.symmetry_cache : (c.local_correction > 0.0 ? 0 : o.integrator.symmetry_cache_size);
@@ -144,7 +146,7 @@ std::optional<rig::HubCoupling> hub_coupling(const RigCommand& c) {
       c.translational_damping != d.translational_damping || c.rotational_stiffness != d.rotational_stiffness ||
       c.rotational_damping != d.rotational_damping)
     return false;
-  const rig::SeriesOptions a = series_options(RigCommand{}), b{};
+  const rig::SeriesOptions a = series_options(RigCommand{}, FeOptions{}), b{};
   const auto same_program = [](const rig::SlipProgram& x, const rig::SlipProgram& y) {
     return x.max == y.max && x.step == y.step && x.transition_time == y.transition_time &&
            x.hold_time == y.hold_time && x.averaging_window == y.averaging_window;
@@ -160,6 +162,7 @@ std::optional<rig::HubCoupling> hub_coupling(const RigCommand& c) {
          a.integrator.keep_decomposition_steps == b.integrator.keep_decomposition_steps &&
          a.integrator.local_correction_threshold == b.integrator.local_correction_threshold &&
          a.integrator.symmetry_cache_size == b.integrator.symmetry_cache_size &&
+         a.integrator.rotational_accuracy_weight == b.integrator.rotational_accuracy_weight &&
          a.turn.integrator.step == b.turn.integrator.step;
 }
 
@@ -265,6 +268,8 @@ std::string first_difference(const io::RigResultInfo& file, const rig::SeriesOpt
       differ("--local-correction", was.integrator.local_correction_threshold,
              now.integrator.local_correction_threshold, 1.0, "") ||
       differ("--symmetry-cache", was.integrator.symmetry_cache_size, now.integrator.symmetry_cache_size, 1.0, "") ||
+      differ("--rotational-weight", was.integrator.rotational_accuracy_weight, now.integrator.rotational_accuracy_weight,
+             1.0, "") ||
       differ("--step (standing turn)", was.turn.integrator.step, now.turn.integrator.step, 1.0, " s") ||
       differ("--rho-infinity (standing turn)", was.turn.integrator.rho_infinity, now.turn.integrator.rho_infinity, 1.0,
              "") ||
@@ -390,7 +395,7 @@ int run_rig(const RigCommand& command) {
   const Clock::time_point start = Clock::now();
   check_command(command);
   const TireDescription tire = io::read_tire_file(command.tire_file);
-  const rig::SeriesOptions options = series_options(command);
+  const rig::SeriesOptions options = series_options(command, tire.fe_options);
   const std::optional<rig::HubCoupling> coupling = hub_coupling(command);
   options.validate(0.0);  // all but the loads against the tire's weight, before the model is built
   const ParaviewRequest paraview = parse_paraview(command.paraview, options.loads);

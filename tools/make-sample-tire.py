@@ -120,7 +120,7 @@ tire = {
                 "v_stribeck_m_per_s": 3.0, "stribeck_exponent": 1.0, "nx": 5, "ny": 5},
     "damping": {"beta_s": 1.0e-3, "modal_damping_ratio": 0.0},
     "fe_options": {"error_tolerance": 1.0e-9, "drilling_frequency_Hz": 1000.0,
-                   "drilling_stiffness_factor": 0.01, "rotational_accuracy_weight": 1.0},
+                   "drilling_stiffness_factor": 0.01, "rotational_accuracy_weight": 0.1},
     # A 15 x 5.5J steel wheel.
     "rim": {"mass_kg": 7.5, "inertia_kg_m2": [0.12, 0.21, 0.12]},
     "mesh": {"n_s": 24, "n_alpha": 60},

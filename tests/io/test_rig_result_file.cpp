@@ -140,6 +140,8 @@ io::RigResultInfo sample_info() {
   o.integrator.local_correction_threshold = 0.02;
   o.integrator.symmetry_cache_size = 0;  // not with the local correction
   o.turn.integrator.symmetry_cache_size = 5;
+  o.integrator.rotational_accuracy_weight = 0.25;
+  o.turn.integrator.rotational_accuracy_weight = 0.5;
   o.statics.shift = 2e-3;
   o.statics.yaw = 0.01;
   o.statics.load_step = 0.1;
@@ -248,6 +250,7 @@ TEST_CASE("rig result file: every field of a series and its settings survives wr
     CHECK(a.keep_decomposition_steps == a0.keep_decomposition_steps);
     CHECK(a.local_correction_threshold == a0.local_correction_threshold);
     CHECK(a.symmetry_cache_size == a0.symmetry_cache_size);
+    CHECK(a.rotational_accuracy_weight == a0.rotational_accuracy_weight);
   }
   CHECK(o.statics.shift == same(o0.statics.shift));
   CHECK(o.statics.yaw == same(o0.statics.yaw));
@@ -455,6 +458,16 @@ TEST_CASE("rig result file: a missing key, a wrong type or curves of differing l
     document = json::parse(io::rig_result_json(sample_series(), coupled).dump());
     document["settings"]["hub_coupling"]["hub_inertia_kg_m2"] = json::array({0.1, 0.1});
     require_file_error("hub_inertia", document, "settings.hub_coupling.hub_inertia_kg_m2");
+  }
+
+  document = json::parse(io::rig_result_json(sample_series(), sample_info()).dump());
+  document["settings"]["integrator"]["rotational_accuracy_weight"] = 0.001;
+  require_file_error("settings_weight", document, "settings.integrator.rotational_accuracy_weight");
+  document["settings"]["integrator"].erase("rotational_accuracy_weight");  // a file written before the key
+  {
+    const std::string older = output_file("rig_result_without_weight.json");
+    write_file(older, document.dump(2));
+    CHECK(io::read_rig_result(older).info.settings.integrator.rotational_accuracy_weight == 1.0);
   }
 
   document = json::parse(io::rig_result_json(sample_series(), sample_info()).dump());

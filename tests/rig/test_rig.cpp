@@ -336,6 +336,38 @@ TEST_CASE("rig longitudinal slip program: the prescribed spin rate is v0 / (r_e0
                   ArgumentError);
 }
 
+TEST_CASE("rig accuracy weight for rotational DOFs (33.3.4): the tire file's 0.1 rolls with fewer Newton iterations "
+          "and the results of weight 1",
+          "[rig][slow]") {
+  // The manual advises 0.1 for speed and asks for a comparison with 1 (Figure 33.50): the node
+  // angles carry most of the first Newton correction's weighted norm (docs/benchmarks.md,
+  // "Accuracy weight for rotational DOFs"). The results must agree within what the rig accepts
+  // from its own step (0.1 mm of r_e0, the test above), the load within 0.1 %.
+  rig::RigTire<> tire = on_rig(bundled_tire(), 12, 60);
+  REQUIRE(tire.description().fe_options.rotational_accuracy_weight == 0.1);
+  const rig::LoadedState loaded = rig::loaded_equilibrium(tire, 3000.0);
+  rig::FreeRollingOptions free;
+  free.speed = 10.0;
+  free.duration = 0.06;
+  free.averaging_window = 0.03;
+  free.integrator = rig::rolling_integrator(tire.description());
+  const rig::FreeRollingResult weighted = rig::free_rolling(tire, loaded, free);
+  free.integrator.rotational_accuracy_weight = 1.0;
+  const rig::FreeRollingResult full = rig::free_rolling(tire, loaded, free);
+  REQUIRE(weighted.run.completed);
+  REQUIRE(full.run.completed);
+  WARN("free rolling at 10 m/s, angle weight 0.1 / 1: r_e0 " << 1e3 * weighted.effective_radius << " / "
+       << 1e3 * full.effective_radius << " mm, Fx " << weighted.longitudinal_force << " / " << full.longitudinal_force
+       << " N, N " << weighted.normal_force << " / " << full.normal_force << " N, Mz " << weighted.aligning_moment
+       << " / " << full.aligning_moment << " N m; Newton iterations " << weighted.statistics.newton_iterations << " / "
+       << full.statistics.newton_iterations << ", factorizations " << weighted.statistics.factorizations << " / "
+       << full.statistics.factorizations);
+  CHECK(weighted.statistics.newton_iterations < 0.85 * full.statistics.newton_iterations);
+  CHECK(std::abs(weighted.effective_radius - full.effective_radius) < 1e-4);
+  CHECK(std::abs(weighted.normal_force - full.normal_force) < 1e-3 * full.load);
+  CHECK(std::abs(weighted.longitudinal_force - full.longitudinal_force) < 2e-3 * full.load);
+}
+
 TEST_CASE("rig longitudinal slip (33.3.13.7): Fx positive, rising with s_x and below f0 N, the load carried, the "
           "wear index positive",
           "[rig][slow]") {

@@ -15,8 +15,9 @@ docs/file-formats.md, "Rig result (`fetire rig --out DIR`)".
         .vtu files with increasing times.
     check_rig.py resume FETIRE TIRE DIR    the quick series stopped by SIGINT once the first
         load is in rig.json: exit 2, completed false, one load, stderr pointing to --resume;
-        --resume with another --speed or with a hub coupling is refused (exit 1, naming
-        --speed, --hub-coupling); --resume goes on:
+        the tire file's rotational accuracy weight in its settings; --resume with another
+        --speed, --rotational-weight or with a hub coupling is refused (exit 1, naming
+        --speed, --rotational-weight, --hub-coupling); --resume goes on:
         exit 0, two loads, completed; every number of its rig.json (but wall_time_s) equals
         that of a fresh uninterrupted run into DIR-fresh to a relative 1e-9.
     check_rig.py bad-options FETIRE TIRE   descending loads, a 100 % slip, a --paraview load
@@ -302,6 +303,11 @@ def resume(fetire, tire, directory):
     p = rig(fetire, tire, directory, ["--resume", "--speed", "5"])
     check(p.returncode == 1 and "--speed" in p.stderr,
           f"--resume with another --speed: exit 1 (got {p.returncode}) naming --speed ({p.stderr.strip()!r})")
+    weight = interrupted.get("settings", {}).get("integrator", {}).get("rotational_accuracy_weight")
+    check(weight == 0.1, f"interrupted: the integrator's rotational accuracy weight is the tire file's 0.1 (got {weight})")
+    p = rig(fetire, tire, directory, ["--resume", "--rotational-weight", "1"])
+    check(p.returncode == 1 and "--rotational-weight" in p.stderr,
+          f"--resume with another --rotational-weight: exit 1 (got {p.returncode}) naming it ({p.stderr.strip()!r})")
     p = rig(fetire, tire, directory, ["--resume", "--hub-stiffness", "2e5,2e5,2e5"])
     check(p.returncode == 1 and "--hub-coupling" in p.stderr,
           f"--resume with a hub coupling the run had not: exit 1 (got {p.returncode}) naming --hub-coupling "

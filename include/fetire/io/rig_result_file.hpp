@@ -94,6 +94,7 @@ inline nlohmann::ordered_json integrator_json(const integrate::GeneralizedAlphaO
   j["keep_decomposition_steps"] = o.keep_decomposition_steps;
   j["local_correction_threshold"] = o.local_correction_threshold;
   j["symmetry_cache_size"] = o.symmetry_cache_size;
+  j["rotational_accuracy_weight"] = o.rotational_accuracy_weight;
   return j;
 }
 
@@ -156,7 +157,7 @@ inline void read_slip_program(const JsonReader& j, rig::SlipProgram& p, const ch
 
 inline void read_integrator(const JsonReader& j, integrate::GeneralizedAlphaOptions& o) {
   j.only_keys({"step_s", "rho_infinity", "keep_decomposition_steps", "local_correction_threshold",
-               "symmetry_cache_size"});
+               "symmetry_cache_size", "rotational_accuracy_weight"});
   o.step = j["step_s"].positive();
   o.rho_infinity = j["rho_infinity"].number_in(0.0, 1.0);
   o.keep_decomposition_steps = static_cast<int>(j["keep_decomposition_steps"].integer_in(0, 1000000));
@@ -165,6 +166,10 @@ inline void read_integrator(const JsonReader& j, integrate::GeneralizedAlphaOpti
   // Absent in files written before the Newton matrices by symmetry phase: none were kept.
   o.symmetry_cache_size =
       j.has("symmetry_cache_size") ? static_cast<int>(j["symmetry_cache_size"].integer_in(0, 64)) : 0;
+  // Absent in files written before the tire's weight reached the rig's integrator: it was 1.
+  o.rotational_accuracy_weight = j.has("rotational_accuracy_weight")
+                                     ? j["rotational_accuracy_weight"].number_in(0.01, 1.0, "the manual's range (33.3.4)")
+                                     : 1.0;
 }
 
 } // namespace detail

@@ -36,7 +36,9 @@ namespace fetire::rig {
 /// kept by the wheel's phase and reused turned by whole sections (symmetry_cache_size): on
 /// the rolling tire they serve the whole revolution, with 8 factorisations in 400 steps and
 /// 2.5 iterations per step on the benchmark (docs/benchmarks.md, "Newton matrices by symmetry
-/// phase"); `fetire rig --symmetry-cache 0` turns it off.
+/// phase"); `fetire rig --symmetry-cache 0` turns it off. The weight of the node angles stays
+/// the library's 1 here; rolling_integrator(tire) takes the tire file's (1.7 iterations per
+/// step on the benchmark at the bundled tire's 0.1).
 inline integrate::GeneralizedAlphaOptions rolling_integrator() {
   integrate::GeneralizedAlphaOptions alpha;
   alpha.rho_infinity = 0.8;
@@ -47,6 +49,18 @@ inline integrate::GeneralizedAlphaOptions rolling_integrator() {
   // Newton matrices kept by the wheel's phase and reused turned by whole sections: on the
   // rolling tire a few serve the whole revolution (docs/theory/integrators.md).
   alpha.symmetry_cache_size = 8;
+  return alpha;
+}
+
+/// rolling_integrator() with the tire's accuracy weight for rotational DOFs (its fe_options,
+/// 33.3.4): the weight of the node angles in the Newton and error norms. The manual sets it on
+/// the FE tire and advises 0.1 for speed (Figure 33.50), checked against 1; on the bundled
+/// tire 0.1 takes a third fewer Newton iterations in rolling, and the rig's results move by
+/// less than their own step and mesh errors (docs/benchmarks.md, "Accuracy weight for
+/// rotational DOFs"; tests/rig/test_rig.cpp compares the two).
+inline integrate::GeneralizedAlphaOptions rolling_integrator(const TireDescription& tire) {
+  integrate::GeneralizedAlphaOptions alpha = rolling_integrator();
+  alpha.rotational_accuracy_weight = tire.fe_options.rotational_accuracy_weight;
   return alpha;
 }
 
