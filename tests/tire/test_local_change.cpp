@@ -6,17 +6,11 @@
 
 #include <catch2/catch.hpp>
 
-#include <memory>
 #include <vector>
 
 #include <Eigen/Dense>
 
-#include "fetire/contact/brush_stribeck.hpp"
-#include "fetire/element/craig_bampton.hpp"
-#include "fetire/io/tire_file.hpp"
-#include "fetire/road/flat_road.hpp"
-#include "fetire/road/ground.hpp"
-#include "fetire/tire/inflation.hpp"
+#include "pressed_tire.hpp"
 
 using namespace fetire;
 using namespace fetire::tire;
@@ -26,19 +20,15 @@ using Law = contact::BrushStribeck;
 TEST_CASE("the tire's local change of its Jacobians equals the change of the full Jacobians on the translations of "
           "the nodes near the road, is zero away from it and holds 95 % of the change as the wheel turns",
           "[tire][contact][slow]") {
-  TireDescription tire = io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json");
-  tire.mesh.segments = 8;
-  tire.mesh.sections = 36;
-  TireOptions options;
-  options.gravity.setZero();
-  const auto model = make_tire_model<Element>(tire, options);
-  TireData<Element> data(model);
-  const InflationResult inflated = inflated_equilibrium(model, data);
-  const auto contact_model = contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact));
-  contact::ContactData contact_data(contact_model.layout);
-  const double overall_radius = 0.5 * tire.tread.overall_diameter;
-  const road::Ground ground = road::fixed_ground(std::make_shared<road::FlatRoad>(-overall_radius + 8e-3));
-  TireSystem<Element, Law> system(model, data, RimSupport::free(), contact_model, contact_data, ground);
+  testing::PressedTire pressed;  // 8 x 36, inflated, the road 8 mm into it
+  const auto& model = pressed.model;
+  auto& data = pressed.data;
+  const auto& inflated = pressed.inflated;
+  const auto& contact_model = pressed.contact_model;
+  auto& contact_data = pressed.contact_data;
+  const double overall_radius = pressed.overall_radius;
+  const auto& ground = pressed.ground;
+  auto& system = pressed.system;
   static_assert(integrate::LocalJacobianSystem<TireSystem<Element, Law>>);
   static_assert(!integrate::LocalJacobianSystem<TireSystem<Element>>);
 

@@ -6,16 +6,10 @@
 
 #include <catch2/catch.hpp>
 
-#include <memory>
 #include <random>
 #include <tuple>
 
-#include "fetire/contact/brush_stribeck.hpp"
-#include "fetire/element/craig_bampton.hpp"
-#include "fetire/io/tire_file.hpp"
-#include "fetire/road/flat_road.hpp"
-#include "fetire/road/ground.hpp"
-#include "fetire/tire/inflation.hpp"
+#include "pressed_tire.hpp"
 
 using namespace fetire;
 using namespace fetire::tire;
@@ -51,19 +45,10 @@ TEST_CASE("tire symmetry: the pressed, deformed, spinning tire turned by whole s
           "Newton matrices",
           "[tire][contact]") {
   static_assert(integrate::SymmetricSystem<TireSystem<Element, Law>>);
-  TireDescription tire = io::read_tire_file(FETIRE_DATA_DIR "/tires/195_70R15.json");
-  tire.mesh.segments = 8;
-  tire.mesh.sections = 36;
-  TireOptions options;
-  options.gravity.setZero();
-  const auto model = make_tire_model<Element>(tire, options);
-  TireData<Element> data(model);
-  const InflationResult inflated = inflated_equilibrium(model, data);
-  const auto contact_model = contact::make_contact_model(model.mesh, tire, contact::brush_stribeck_from(tire.contact));
-  contact::ContactData contact_data(contact_model.layout);
-  const double overall_radius = 0.5 * tire.tread.overall_diameter;
-  const road::Ground ground = road::fixed_ground(std::make_shared<road::FlatRoad>(-overall_radius + 8e-3));
-  TireSystem<Element, Law> system(model, data, RimSupport::free(), contact_model, contact_data, ground);
+  testing::PressedTire pressed;  // 8 x 36, inflated, the road 8 mm into it
+  const auto& model = pressed.model;
+  const auto& inflated = pressed.inflated;
+  auto& system = pressed.system;
 
   // The inflated tire with every node moved and turned at random (up to 1 mm and 0.05 rad: not
   // axisymmetric, node angles far from zero), its rim 8 mm into the road; at rest, and spun at
