@@ -7,5 +7,5 @@
 #include "fetire/massless/tmeasy.hpp"
 #include "fetire/massless/tabular.hpp"
 #include "fetire/massless/tmeasy_fit.hpp"
-#include "fetire/massless/wheel_interface.hpp"
+#include "fetire/wheel/wheel_state.hpp"
 #include "fetire/massless/force_element.hpp"

@@ -19,7 +19,7 @@
 namespace {
 
 using fetire::KluSolver;
-using SparseMatrix = KluSolver::SparseMatrix;
+using fetire::SparseMatrix;
 
 static_assert(!std::is_copy_constructible_v<KluSolver> && !std::is_copy_assignable_v<KluSolver>);
 static_assert(std::is_nothrow_move_constructible_v<KluSolver> && std::is_nothrow_move_assignable_v<KluSolver>);

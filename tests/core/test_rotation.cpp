@@ -176,6 +176,16 @@ TEST_CASE("G = A G'", "[core][fast]") {
   }
 }
 
+TEST_CASE("G of a rotation matrix's entries equals G of its angles", "[core][fast]") {
+  // Every branch of pi_x in (-pi/2, pi/2) and a full turn of pi_y and pi_z: the trig-free form
+  // that the tire's symmetry maps use (tire/tire_system.hpp) against the one of the angles.
+  for (const Vector3& p : random_angles(200, half_pi - 0.05)) {
+    const Matrix3 a = fetire::rotation_312(p);
+    CHECK(max_abs(fetire::angular_velocity_matrix_fixed_of_rotation(a) - fetire::angular_velocity_matrix_fixed(p)) <
+          1e-14);
+  }
+}
+
 TEST_CASE("G_dot and G'_dot match central differences in time", "[core][fast]") {
   const auto rates = random_angles(100, 3.0, 9u);
   const auto starts = random_angles(100, fetire::pi, 10u);

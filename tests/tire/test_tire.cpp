@@ -18,6 +18,7 @@
 
 #include <random>
 
+#include "fetire/element/corotational.hpp"
 #include "fetire/element/craig_bampton.hpp"
 #include "fetire/io/tire_file.hpp"
 
@@ -39,7 +40,8 @@ TireDescription coarse_tire() {
 
 /// A deformed state: relative displacements ~1 mm, relative angles ~0.01 rad; the rim
 /// displaced and turned (camber, spin, yaw).
-VectorX deformed_coordinates(const TireModel<Element>& model, unsigned seed) {
+template <typename E>
+VectorX deformed_coordinates(const TireModel<E>& model, unsigned seed) {
   std::mt19937 generator(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   VectorX q = undeformed_coordinates(model, Vector3(0.3, 0.1, 0.35), Vector3(0.04, 0.7, -0.1));
@@ -48,7 +50,8 @@ VectorX deformed_coordinates(const TireModel<Element>& model, unsigned seed) {
 }
 
 /// Rates: relative ~0.1 m/s and ~1 rad/s, the rim translating and spinning at 30 rad/s.
-VectorX state_rates(const TireModel<Element>& model, unsigned seed) {
+template <typename E>
+VectorX state_rates(const TireModel<E>& model, unsigned seed) {
   std::mt19937 generator(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   VectorX q_dot(model.coordinate_count());
@@ -61,8 +64,12 @@ double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
 } // namespace
 
-TEST_CASE("tire: the undeformed wheel at rest has no elastic forces and weighs the shell plus the rim",
-          "[tire]") {
+// The tests of the assembly and the inflation run with both element policies (the element
+// seam of the tire, tire/tire_model.hpp); the later ones with the default element.
+
+TEMPLATE_TEST_CASE("tire: the undeformed wheel at rest has no elastic forces and weighs the shell plus the rim",
+                   "[tire]", element::CraigBamptonTrapezoid, element::CorotationalTrapezoid) {
+  using Element = TestType;
   TireOptions options;
   options.pressure = 0.0;
   const auto model = make_tire_model<Element>(coarse_tire(), options);
@@ -76,13 +83,13 @@ TEST_CASE("tire: the undeformed wheel at rest has no elastic forces and weighs t
   const int rim = model.rim_first();
   const Matrix3 rim_rotation = rotation_312(Vector3(q.segment<3>(rim + 3)));
   const Vector3 weight = (model.shell_mass + model.rim_mass) * model.gravity;
-  CHECK((data.residual.segment<3>(rim) + weight).norm() < 1e-9 * weight.norm());
+  CHECK((data.residual.template segment<3>(rim) + weight).norm() < 1e-9 * weight.norm());
   double worst = 0.0;  // N; the elastic forces' round-off floor from absolute positions is ~1e-9 N
   for (std::size_t node = 0; node < model.mesh.node_count(); ++node) {
     const std::ptrdiff_t first = model.mesh.node_first_coordinate[node];
     if (first == mesh::no_coordinate) continue;
     const Vector3 own_weight = model.node_mass[node] * model.gravity;
-    worst = std::max(worst, (rim_rotation * data.residual.segment<3>(first) + own_weight).norm());
+    worst = std::max(worst, (rim_rotation * data.residual.template segment<3>(first) + own_weight).norm());
   }
   CHECK(worst < 1e-6);
   CHECK(model.shell_mass == Approx(8.37).epsilon(0.05));  // the bundled tire (docs/theory/material.md)
@@ -97,7 +104,9 @@ TEST_CASE("tire: the undeformed wheel at rest has no elastic forces and weighs t
   CHECK(free_data.residual.cwiseAbs().maxCoeff() < 1e-6);  // N: round-off of absolute positions only
 }
 
-TEST_CASE("tire: the assembled forces are Lagrange's equations of the assembled energies", "[tire][slow]") {
+TEMPLATE_TEST_CASE("tire: the assembled forces are Lagrange's equations of the assembled energies",
+                   "[tire][slow]", element::CraigBamptonTrapezoid, element::CorotationalTrapezoid) {
+  using Element = TestType;
   // Undamped, weightless, no pressure: F(q, q_dot, 0) = d/dt(dT/dq_dot) - dT/dq + dU/dq, with
   // T and U the energies the assembly reports (shell elements + rim), by finite differences.
   TireDescription description = coarse_tire();
@@ -146,8 +155,9 @@ TEST_CASE("tire: the assembled forces are Lagrange's equations of the assembled 
   CHECK(worst < 1e-5 * scale);
 }
 
-TEST_CASE("tire: dF/dq (static), dF/dq_dot and M agree with finite differences on the whole tire",
-          "[tire][slow]") {
+TEMPLATE_TEST_CASE("tire: dF/dq (static), dF/dq_dot and M agree with finite differences on the whole tire",
+                   "[tire][slow]", element::CraigBamptonTrapezoid, element::CorotationalTrapezoid) {
+  using Element = TestType;
   const auto model = make_tire_model<Element>(coarse_tire());  // pressure and gravity on
   TireData<Element> data(model);
   const VectorX zero = VectorX::Zero(model.coordinate_count());
@@ -211,8 +221,9 @@ TEST_CASE("tire: dF/dq (static), dF/dq_dot and M agree with finite differences o
   }
 }
 
-TEST_CASE("tire: every ring is the first one turned (pressure, spin), and threads do not change results",
-          "[tire]") {
+TEMPLATE_TEST_CASE("tire: every ring is the first one turned (pressure, spin), and threads do not change results",
+                   "[tire]", element::CraigBamptonTrapezoid, element::CorotationalTrapezoid) {
+  using Element = TestType;
   const auto model = make_tire_model<Element>(coarse_tire());
   const VectorX zero = VectorX::Zero(model.coordinate_count());
   // Rim at rest at the origin, undeformed, inflated, spinning at 40 rad/s: F at section i is
@@ -233,8 +244,8 @@ TEST_CASE("tire: every ring is the first one turned (pressure, spin), and thread
     for (std::size_t j = 1; j < mesh.segment_count; ++j) {
       const auto first = mesh.node_first_coordinate[mesh.node_index(i, j)];
       const auto first0 = mesh.node_first_coordinate[mesh.node_index(0, j)];
-      const Vector3 turned = mesh.section_rotation(i) * symmetric.residual.segment<3>(first0);
-      worst = std::max(worst, (symmetric.residual.segment<3>(first) - turned).norm());
+      const Vector3 turned = mesh.section_rotation(i) * symmetric.residual.template segment<3>(first0);
+      worst = std::max(worst, (symmetric.residual.template segment<3>(first) - turned).norm());
       scale = std::max(scale, turned.norm());
     }
   CHECK(scale > 1.0);  // pressure and centrifugal forces, N
@@ -264,7 +275,9 @@ TireModel<Element> bundled_model(std::size_t sections, double pressure) {
 
 } // namespace
 
-TEST_CASE("inflation: KINSOL and Ipopt find the same inflated state, the tire grows", "[tire][slow]") {
+TEMPLATE_TEST_CASE("inflation: KINSOL and Ipopt find the same inflated state, the tire grows",
+                   "[tire][slow]", element::CraigBamptonTrapezoid, element::CorotationalTrapezoid) {
+  using Element = TestType;
   TireOptions options;
   options.gravity.setZero();
   const auto model = make_tire_model<Element>(coarse_tire(), options);  // 2.2 bar

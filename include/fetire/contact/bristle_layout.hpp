@@ -29,8 +29,8 @@
 #include "fetire/contact/concepts.hpp"
 #include "fetire/core/error.hpp"
 #include "fetire/core/fwd.hpp"
+#include "fetire/description/tire_description.hpp"
 #include "fetire/mesh/tire_mesh.hpp"
-#include "fetire/tire/description.hpp"
 
 namespace fetire::contact {
 

@@ -21,7 +21,7 @@
 
 #include "fetire/contact/concepts.hpp"
 #include "fetire/core/error.hpp"
-#include "fetire/tire/description.hpp"
+#include "fetire/description/tire_description.hpp"
 
 namespace fetire::contact {
 

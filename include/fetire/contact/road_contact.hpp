@@ -38,10 +38,10 @@
 #include "fetire/contact/concepts.hpp"
 #include "fetire/core/dual.hpp"
 #include "fetire/core/error.hpp"
+#include "fetire/description/tire_description.hpp"
+#include "fetire/element/element_loads.hpp"
 #include "fetire/mesh/tire_mesh.hpp"
 #include "fetire/road/ground.hpp"
-#include "fetire/tire/description.hpp"
-#include "fetire/tire/element_loads.hpp"
 
 namespace fetire::contact {
 
@@ -260,7 +260,7 @@ public:
   double time() const { return time_; }
 
   bool element_load(std::size_t e, const Eigen::Matrix<double, 12, 1>& x, const Eigen::Matrix<double, 12, 1>& x_dot,
-                    bool jacobians, tire::ElementLoad& load) const {
+                    bool jacobians, element::ElementLoad& load) const {
     const BristleLayout& layout = model_.layout;
     const std::uint32_t first = layout.element_first[e], last = layout.element_first[e + 1];
     if (first == last || !may_touch(element_reach_[e], x)) return false;
@@ -440,3 +440,20 @@ void accept_contact_step(const ContactModel<L>& model, ContactData& data, const 
 }
 
 } // namespace fetire::contact
+
+/// The contact's templates for law L, compiled once for fetire's own programs (instances/;
+/// see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_CONTACT_INSTANCES(kind, L)                                                                       \
+  kind template fetire::contact::ContactModel<L> fetire::contact::make_contact_model<L>(                         \
+      const fetire::mesh::TireMesh&, const fetire::TireDescription&, L);                                        \
+  kind template void fetire::contact::accept_contact_step<L>(                                                   \
+      const fetire::contact::ContactModel<L>&, fetire::contact::ContactData&, const fetire::mesh::TireMesh&,     \
+      const fetire::road::Ground&, double, const std::vector<fetire::Vector3>&, const std::vector<fetire::Vector3>&, \
+      const fetire::Vector3&, const fetire::Vector3&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/contact/brush_stribeck.hpp"
+#include "fetire/contact/regularized_coulomb.hpp"
+FETIRE_CONTACT_INSTANCES(extern, fetire::contact::BrushStribeck)
+FETIRE_CONTACT_INSTANCES(extern, fetire::contact::RegularizedCoulomb)
+#endif

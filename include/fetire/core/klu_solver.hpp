@@ -59,6 +59,7 @@
 #include <suitesparse/klu.h>
 
 #include "fetire/core/error.hpp"
+#include "fetire/core/sparse.hpp"
 
 namespace fetire {
 
@@ -132,8 +133,6 @@ enum class KluOrdering {
 /// Sparse LU by KLU on a fixed pattern (see the file comment). Move-only.
 class KluSolver {
 public:
-  /// Compressed column storage with 32-bit indices, as KLU's `int` interface takes it.
-  using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
   /// A refactorisation whose crude reciprocal condition number (klu_rcond) is below this is
   /// redone with fresh pivots.

@@ -241,6 +241,23 @@ Eigen::Matrix<Scalar, 3, 3> angular_velocity_matrix_fixed(const Eigen::Matrix<Sc
   return g;
 }
 
+/// G(pi) of the 3-1-2 angles pi of a rotation matrix, from its entries and without trig: A's
+/// column 1 is (-sin pi_z cos pi_x, cos pi_z cos pi_x, sin pi_x), so cos pi_x = |(a_01, a_11)|
+/// (pi_x on the principal branch, cos pi_x >= 0).
+/// \param a rotation matrix A(pi) away from gimbal lock
+/// \return G(pi) [1], as angular_velocity_matrix_fixed(angles_312(a))
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 3> angular_velocity_matrix_fixed_of_rotation(const Eigen::Matrix<Scalar, 3, 3>& a) {
+  using std::sqrt;
+  const Scalar cx = sqrt(a(0, 1) * a(0, 1) + a(1, 1) * a(1, 1)), sx = a(2, 1);
+  const Scalar sz = -a(0, 1) / cx, cz = a(1, 1) / cx;
+  Eigen::Matrix<Scalar, 3, 3> g;
+  g << cz, -sz * cx, Scalar(0),
+       sz, cz * cx, Scalar(0),
+       Scalar(0), sx, Scalar(1);
+  return g;
+}
+
 /// Map from angle rates to angular velocity in rotated-frame components,
 /// omega' = G'(pi) pi_dot, with G = A G'.
 /// \param angles pi = (pi_x, pi_y, pi_z) [rad]

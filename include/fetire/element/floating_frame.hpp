@@ -25,8 +25,8 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <Eigen/SVD>
-#include "fetire/core/dual.hpp"
 
+#include "fetire/core/dual.hpp"
 #include "fetire/core/error.hpp"
 #include "fetire/core/fwd.hpp"
 #include "fetire/core/rotation.hpp"
@@ -62,10 +62,11 @@ struct ElementReference {
 /// \param section laminate about the element plane
 /// \param drilling drilling DOF parameters (33.3.4)
 /// \param damping internal damping (33.1)
-inline std::shared_ptr<const ElementReference> make_element_reference(const std::array<Vector2, 4>& local_nodes,
-                                                                      const material::Laminate& section,
-                                                                      const DrillingParameters& drilling,
-                                                                      const ElementDamping& damping) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+std::shared_ptr<const ElementReference> make_element_reference(const std::array<Vector2, 4>& local_nodes,
+                                                               const material::Laminate& section,
+                                                               const DrillingParameters& drilling,
+                                                               const ElementDamping& damping) {
   require_argument(damping.beta >= 0.0, "beta", damping.beta, ">= 0 s");
   require_argument(damping.delta >= 0.0, "delta", damping.delta, ">= 0");
   auto reference = std::make_shared<ElementReference>();
@@ -618,6 +619,14 @@ struct FloatingFrameModel {
   int max_iterations = 30;
 };
 
+/// An element formulation that the structures (the shell of shell/structure.hpp, the tire of
+/// tire/tire_model.hpp) can place: its Model is made from a FloatingFrameModel, the linear
+/// kernel's reference of the element's shape (shared by every element of that shape) and the
+/// element's placement. CraigBamptonTrapezoid and CorotationalTrapezoid use it as it is; a new
+/// element family takes what it needs from it in its Model's constructor.
+template <typename E>
+concept PlaceableElement = ElementFormulation<E> && std::constructible_from<typename E::Model, const FloatingFrameModel&>;
+
 /// State and results of one floating-frame element (either policy).
 struct FloatingFrameData {
   /// Starts the frame at its reference placement; zero results.
@@ -650,8 +659,9 @@ namespace detail {
 /// one. Independent of any earlier solve: the frame Newton restarts from it when its warm start
 /// is too far from the solution to converge (after a rolling test has turned the wheel by
 /// radians, say).
-inline void geometric_frame_estimate(const ElementReference& reference, const Vector24& q, Vector3& origin,
-                                     Matrix3& orientation) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+void geometric_frame_estimate(const ElementReference& reference, const Vector24& q, Vector3& origin,
+                              Matrix3& orientation) {
   std::array<Vector3, 4> local, current;
   Vector3 local_centroid = Vector3::Zero(), centroid = Vector3::Zero();
   for (int i = 0; i < 4; ++i) {
@@ -675,9 +685,10 @@ inline void geometric_frame_estimate(const ElementReference& reference, const Ve
 /// once more from geometric_frame_estimate (counted in data.statistics.restarts).
 /// Leaves the converged frame in data.frame_origin and data.frame_orientation.
 /// \throws NumericalError when neither start converges
-inline void solve_frame(const ElementReference& reference, const ElementPlacement& placement,
-                        const Eigen::Matrix<double, 6, 24>& frame_weights, const Vector24& q, double tolerance,
-                        int max_iterations, FloatingFrameData& data) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+void solve_frame(const ElementReference& reference, const ElementPlacement& placement,
+                 const Eigen::Matrix<double, 6, 24>& frame_weights, const Vector24& q, double tolerance,
+                 int max_iterations, FloatingFrameData& data) {
   // d and dd_dx as in local_deformation, with the node rotations A_0i C_i^T computed once:
   // they do not change while the frame iterates.
   std::array<Matrix3, 4> node_rotation;
@@ -789,3 +800,44 @@ void floating_frame_tangents_by_dual_numbers(const ElementReference& reference, 
 } // namespace detail
 
 } // namespace fetire::element
+
+/// The element's templates that fetire's own programs compile once, in the instances library
+/// (instances/element.cpp), instead of in every translation unit that evaluates an element:
+/// `FETIRE_ELEMENT_INSTANCES(extern)` declares them, `FETIRE_ELEMENT_INSTANCES()` defines them.
+/// FETIRE_EXTERN_TEMPLATES is set by fetire's own build only; a program that embeds fetire
+/// header-only instantiates them where it uses them (docs/architecture.md, "Build time").
+#define FETIRE_ELEMENT_INSTANCES(kind)                                                                              \
+  namespace fetire::element {                                                                                       \
+  kind template LinearShellMatrices linear_shell_matrices<>(const std::array<Vector2, 4>&, const material::Laminate&, \
+                                                            const DrillingParameters&);                             \
+  kind template ElementModes element_modes<>(const LinearShellMatrices&);                                           \
+  kind template std::shared_ptr<const ElementReference> make_element_reference<>(                                   \
+      const std::array<Vector2, 4>&, const material::Laminate&, const DrillingParameters&, const ElementDamping&);  \
+  namespace detail {                                                                                                \
+  kind template void geometric_frame_estimate<>(const ElementReference&, const Vector24&, Vector3&, Matrix3&);      \
+  kind template void solve_frame<>(const ElementReference&, const ElementPlacement&,                                \
+                                   const Eigen::Matrix<double, 6, 24>&, const Vector24&, double, int,               \
+                                   FloatingFrameData&);                                                             \
+  kind template void frame_element_state<double>(const ElementReference&, const ElementPlacement&,                  \
+                                                 const Eigen::Matrix<double, 6, 24>&, const Vector24&,              \
+                                                 const Vector24&, const Vector3&, const Matrix3&,                   \
+                                                 FrameElementState<double>&, Matrix24*);                            \
+  kind template void frame_element_tangents<>(const ElementReference&, const Eigen::Matrix<double, 6, 24>&,         \
+                                              const Vector24&, const Vector24&, const Matrix3&,                     \
+                                              const FrameElementState<double>&, Matrix24&, Matrix24&);              \
+  kind template void evaluate_floating_frame<>(const ElementReference&, const ElementPlacement&,                    \
+                                               const Eigen::Matrix<double, 6, 24>&, double, int,                    \
+                                               FloatingFrameData&, const Vector24&, const Vector24&, bool);         \
+  }                                                                                                                 \
+  }
+/// The tangents by dual numbers, the reference of the tests (a minute of compilation alone).
+#define FETIRE_ELEMENT_DUAL_TANGENT_INSTANCES(kind)                                                                 \
+  kind template void fetire::element::detail::floating_frame_tangents_by_dual_numbers<fetire::Dual<48>>(           \
+      const fetire::element::ElementReference&, const fetire::element::ElementPlacement&,                           \
+      const Eigen::Matrix<double, 6, 24>&, const fetire::element::Vector24&, const fetire::element::Vector24&,      \
+      const fetire::Vector3&, const fetire::Matrix3&, fetire::element::Matrix24&, fetire::element::Matrix24&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+FETIRE_ELEMENT_INSTANCES(extern)
+FETIRE_ELEMENT_DUAL_TANGENT_INSTANCES(extern)
+#endif

@@ -283,9 +283,10 @@ inline Vector2 quad_centroid(const std::array<Vector2, 4>& nodes) {
 ///         (naming the coordinates), on a section whose [[A, B], [B, D]] is not symmetric
 ///         positive definite or whose mass moments are not positive definite, and on
 ///         non-positive drilling parameters.
-inline LinearShellMatrices linear_shell_matrices(const std::array<Vector2, 4>& local_nodes,
-                                                 const material::Laminate& section,
-                                                 const DrillingParameters& drilling) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+LinearShellMatrices linear_shell_matrices(const std::array<Vector2, 4>& local_nodes,
+                                          const material::Laminate& section,
+                                          const DrillingParameters& drilling) {
   using detail::shell_dof;
   const std::string function = "linear_shell_matrices";
   detail::require_convex_quadrilateral(local_nodes, function + ": local_nodes [m]");
@@ -424,7 +425,8 @@ inline LinearShellMatrices linear_shell_matrices(const std::array<Vector2, 4>& l
 /// \throws NumericalError when M is not positive definite on the rigid modes or in their
 ///         complement, or an elastic eigenvalue is below 1e-8 times the largest: a spurious
 ///         zero-energy mode.
-inline ElementModes element_modes(const LinearShellMatrices& matrices) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+ElementModes element_modes(const LinearShellMatrices& matrices) {
   const std::string function = "element_modes";
   detail::require_convex_quadrilateral(matrices.local_nodes,
                                        function + ": matrices.local_nodes [m]");

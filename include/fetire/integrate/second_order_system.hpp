@@ -29,9 +29,11 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "fetire/core/sparse.hpp"
+
 namespace fetire::integrate {
 
-using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using fetire::SparseMatrix;
 
 /// A second-order system in residual form (see the table above).
 template <typename S>

@@ -15,10 +15,10 @@
 
 #include "fetire/core/error.hpp"
 #include "fetire/core/fwd.hpp"
+#include "fetire/description/tire_description.hpp"
 #include "fetire/io/json_reader.hpp"
 #include "fetire/material/layer.hpp"
 #include "fetire/mesh/profile.hpp"
-#include "fetire/tire/description.hpp"
 
 namespace fetire::io {
 

@@ -2,7 +2,7 @@
 /// \file
 /// The massless tire as a force element: a steady-state model (TMEasy or the tabular model)
 /// with a linear vertical spring and damper, behind the wheel interface
-/// (massless/wheel_interface.hpp). From the wheel's pose and twist and the road it finds the
+/// (wheel/wheel_state.hpp). From the wheel's pose and twist and the road it finds the
 /// contact point and the local track plane, the normal load, the slips, and returns the force
 /// and moment at the wheel centre, by the equations (W1)-(W7) of MasslessTire::evaluate (the
 /// signs of the slips are those of docs/theory/massless.md, "Sign conventions"); the geometry is Rill's [G. Rill, Road Vehicle Dynamics: Fundamentals
@@ -32,8 +32,8 @@
 #include "fetire/core/fwd.hpp"
 #include "fetire/massless/tabular.hpp"
 #include "fetire/massless/tmeasy.hpp"
-#include "fetire/massless/wheel_interface.hpp"
 #include "fetire/road/road.hpp"
+#include "fetire/wheel/wheel_state.hpp"
 
 namespace fetire::massless {
 

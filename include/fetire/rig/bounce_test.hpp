@@ -173,3 +173,14 @@ BounceTestResult bounce_test(TireDescription description, const BounceTestOption
 }
 
 } // namespace fetire::rig
+
+/// The rig's templates of the bounce test for element policy E, compiled once for fetire's own
+/// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_RIG_BOUNCE_INSTANCES(kind, E)                                                                          \
+  kind template fetire::rig::BounceTestResult fetire::rig::bounce_test<E>(                                            \
+      fetire::TireDescription, const fetire::rig::BounceTestOptions&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_RIG_BOUNCE_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+#endif

@@ -80,3 +80,15 @@ DriveForwardResult drive_forward(RigTire<E>& rig, const LoadedState& at, const D
 }
 
 } // namespace fetire::rig
+
+/// The rig's templates of driving forward for element policy E, compiled once for fetire's own
+/// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_RIG_DRIVE_FORWARD_INSTANCES(kind, E)                                                                   \
+  kind template fetire::rig::DriveForwardResult fetire::rig::drive_forward<E>(                                        \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::DriveForwardOptions&,             \
+      const fetire::rig::TestMonitor&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_RIG_DRIVE_FORWARD_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+#endif

@@ -153,3 +153,15 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
 }
 
 } // namespace fetire::rig
+
+/// The rig's templates of free rolling for element policy E, compiled once for fetire's own
+/// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_RIG_FREE_ROLLING_INSTANCES(kind, E)                                                                    \
+  kind template fetire::rig::FreeRollingResult fetire::rig::free_rolling<E>(                                          \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::FreeRollingOptions&,              \
+      const fetire::rig::TestMonitor&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_RIG_FREE_ROLLING_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+#endif

@@ -99,7 +99,6 @@ template <element::ElementFormulation E, typename Law>
 class HubCoupledSystem {
 public:
   using Wheel = tire::TireSystem<E, Law>;
-  using SparseMatrix = tire::SparseMatrix;
 
   /// \param hub_joint the hub joint on the hub's coordinates (RimSupport's meaning)
   /// \throws ArgumentError for bad coupling parameters or joint settings

@@ -29,7 +29,6 @@ template <element::ElementFormulation E>
 class RigSystem {
 public:
   using Law = contact::BrushStribeck;
-  using SparseMatrix = tire::SparseMatrix;
   using Direct = tire::TireSystem<E, Law>;
   using Coupled = HubCoupledSystem<E, Law>;
 

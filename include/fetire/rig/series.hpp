@@ -236,3 +236,15 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
 }
 
 } // namespace fetire::rig
+
+/// The rig's templates of the series for element policy E, compiled once for fetire's own
+/// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_RIG_SERIES_INSTANCES(kind, E)                                                                          \
+  kind template fetire::rig::SeriesResult fetire::rig::run_series<E>(                                                 \
+      fetire::rig::RigTire<E>&, const fetire::rig::SeriesOptions&, const fetire::rig::SeriesMonitor&,                 \
+      std::vector<fetire::rig::LoadResult>, double);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_RIG_SERIES_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+#endif

@@ -351,3 +351,18 @@ LongitudinalSlipCurve longitudinal_slip_test(RigTire<E>& rig, const LoadedState&
 }
 
 } // namespace fetire::rig
+
+/// The rig's templates of the slip tests for element policy E, compiled once for fetire's own
+/// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_RIG_SLIP_INSTANCES(kind, E)                                                                            \
+  kind template fetire::rig::LateralSlipCurve fetire::rig::lateral_slip_test<E>(                                      \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, fetire::rig::LateralSlipOptions,                     \
+      const fetire::rig::TestMonitor&);                                                                               \
+  kind template fetire::rig::LongitudinalSlipCurve fetire::rig::longitudinal_slip_test<E>(                            \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, fetire::rig::LongitudinalSlipOptions,                \
+      const fetire::rig::TestMonitor&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_RIG_SLIP_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+#endif

@@ -87,3 +87,15 @@ StandingTurnResult standing_turn(RigTire<E>& rig, const LoadedState& at, const S
 }
 
 } // namespace fetire::rig
+
+/// The rig's templates of the standing turn for element policy E, compiled once for fetire's own
+/// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_RIG_STANDING_TURN_INSTANCES(kind, E)                                                                   \
+  kind template fetire::rig::StandingTurnResult fetire::rig::standing_turn<E>(                                        \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::StandingTurnOptions&,             \
+      const fetire::rig::TestMonitor&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_RIG_STANDING_TURN_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+#endif

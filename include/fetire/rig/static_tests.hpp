@@ -295,3 +295,20 @@ StaticSeries static_series(RigTire<E>& rig, const std::vector<double>& loads, co
 }
 
 } // namespace fetire::rig
+
+/// The rig's templates of the static tests for element policy E, compiled once for fetire's own
+/// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_RIG_STATIC_INSTANCES(kind, E)                                                                          \
+  kind template fetire::rig::LoadedState fetire::rig::loaded_equilibrium<E>(                                          \
+      fetire::rig::RigTire<E>&, double, const fetire::rig::StaticTestOptions&, const fetire::VectorX*);               \
+  kind template fetire::rig::LoadedState fetire::rig::minimum_load_equilibrium<E>(                                    \
+      fetire::rig::RigTire<E>&, const fetire::rig::StaticTestOptions&);                                               \
+  kind template fetire::rig::StaticResult fetire::rig::static_tests<E>(                                               \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, double, const fetire::rig::StaticTestOptions&);      \
+  kind template fetire::rig::StaticSeries fetire::rig::static_series<E>(                                              \
+      fetire::rig::RigTire<E>&, const std::vector<double>&, const fetire::rig::StaticTestOptions&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_RIG_STATIC_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+#endif

@@ -69,6 +69,7 @@
 #include "fetire/core/error.hpp"
 #include "fetire/core/fwd.hpp"
 #include "fetire/core/rotation.hpp"
+#include "fetire/core/sparse.hpp"
 #include "fetire/element/concepts.hpp"
 #include "fetire/element/floating_frame.hpp"
 #include "fetire/element/linear_shell.hpp"
@@ -76,8 +77,7 @@
 
 namespace fetire::shell {
 
-/// Global sparse matrices: column-major, int indices (Spectra's default operator types).
-using SparseMatrix = Eigen::SparseMatrix<double>;
+using fetire::SparseMatrix;
 
 /// Coordinates per node: position (x, y, z) and 3-1-2 angles (X, Y, Z).
 inline constexpr int coordinates_per_node = 6;
@@ -250,12 +250,9 @@ struct ModalResult {
   long long operations = 0; ///< shift-invert solves Spectra took
 };
 
-/// An element policy the structure can build: an ElementFormulation whose Model is made from
-/// a floating-frame model (the shared ElementReference and the element's placement), as for
-/// CraigBamptonTrapezoid and CorotationalTrapezoid.
+/// An element policy the structure can build (element::PlaceableElement).
 template <typename E>
-concept ShellElement =
-    element::ElementFormulation<E> && std::constructible_from<typename E::Model, const element::FloatingFrameModel&>;
+concept ShellElement = element::PlaceableElement<E>;
 
 /// The immutable part of a shell structure of element policy E.
 template <ShellElement E>

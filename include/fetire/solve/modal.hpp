@@ -36,11 +36,11 @@
 
 #include "fetire/core/error.hpp"
 #include "fetire/core/fwd.hpp"
+#include "fetire/core/sparse.hpp"
 
 namespace fetire::solve {
 
-/// Sparse matrices of the eigen analysis: column-major, int indices (Spectra's operator types).
-using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using fetire::SparseMatrix;
 
 /// How natural_modes() solves the generalised symmetric eigenproblem.
 enum class EigenMethod {

@@ -41,12 +41,13 @@
 #include <Eigen/SparseCore>
 
 #include "fetire/core/error.hpp"
+#include "fetire/core/sparse.hpp"
 
 namespace fetire::solve {
 
-/// The Jacobian type of a SquareSystem: compressed column storage with int indices (the
-/// layout KLU, Ipopt's triplets and Spectra are fed from).
-using SparseJacobian = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+/// The Jacobian type of a SquareSystem: fetire's sparse matrix (core/sparse.hpp), the layout
+/// KLU, Ipopt's triplets and Spectra are fed from.
+using SparseJacobian = SparseMatrix;
 
 /// A square nonlinear system F(x) = 0 with a sparse Jacobian of fixed pattern (see the
 /// table in this file's documentation).

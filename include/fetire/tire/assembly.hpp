@@ -32,7 +32,7 @@
 
 #include "fetire/core/error.hpp"
 #include "fetire/core/parallel.hpp"
-#include "fetire/tire/element_loads.hpp"
+#include "fetire/element/element_loads.hpp"
 #include "fetire/tire/node_motion.hpp"
 #include "fetire/tire/pressure.hpp"
 #include "fetire/tire/rim_body.hpp"
@@ -69,7 +69,7 @@ void evaluate_element(const TireModel<E>& model, typename E::Data& element_data,
 /// an external load's derivatives (if `load`) taken from dk/dz and dk/dz_dot on the node positions.
 template <typename ElementData>
 void element_blocks(const ElementData& element_data, const std::array<const NodeMotion*, 4>& motions,
-                    const ElementLoad* load, bool jacobians, Matrix30& mass, Matrix30& damping, Matrix30& stiffness) {
+                    const element::ElementLoad* load, bool jacobians, Matrix30& mass, Matrix30& damping, Matrix30& stiffness) {
   Matrix24x30 map = Matrix24x30::Zero(), velocity_q = Matrix24x30::Zero(), acceleration_q = Matrix24x30::Zero(),
               acceleration_qdot = Matrix24x30::Zero();
   for (int a = 0; a < 4; ++a) {
@@ -110,7 +110,7 @@ void element_blocks(const ElementData& element_data, const std::array<const Node
 /// External element loads (the road contact, tire/element_loads.hpp) enter with the
 /// elements' own forces, so their tangents pass through the same node map.
 /// \throws NumericalError naming the element whose frame solve (33.2) failed
-template <element::ElementFormulation E, ElementLoads Loads>
+template <element::ElementFormulation E, element::ElementLoads Loads>
 void evaluate_tire(const TireModel<E>& model, TireData<E>& data, const VectorX& q, const VectorX& q_dot,
                    const VectorX& q_ddot, Evaluate what, const Loads& loads) {
   const auto n = static_cast<Eigen::Index>(model.coordinate_count());
@@ -156,7 +156,7 @@ void evaluate_tire(const TireModel<E>& model, TireData<E>& data, const VectorX& 
         x.segment<3>(3 * a) = z.segment<3>(6 * a);
         x_dot.segment<3>(3 * a) = z_dot.segment<3>(6 * a);
       }
-      ElementLoad load;
+      element::ElementLoad load;
       const bool loaded = loads.element_load(e, x, x_dot, jacobians, load);
       if (loaded) {  // an external force: the residual is internal minus external
         element::Vector24& element_force = data.element_forces[e];
@@ -297,7 +297,7 @@ void evaluate_tire(const TireModel<E>& model, TireData<E>& data, const VectorX& 
 /// an integrator can correct a kept matrix there (integrate/generalized_alpha.hpp, "local
 /// correction") at the cost of the few elements near the road.
 /// \throws NumericalError naming the element whose frame solve failed
-template <element::ElementFormulation E, ElementLoads Loads, typename IsLocal>
+template <element::ElementFormulation E, element::ElementLoads Loads, typename IsLocal>
 void evaluate_local_jacobian_change(const TireModel<E>& model, TireData<E>& data, const VectorX& q,
                                     const VectorX& q_dot, const VectorX& q_ddot, const Loads& loads,
                                     const IsLocal& is_local) {
@@ -361,7 +361,7 @@ void evaluate_local_jacobian_change(const TireModel<E>& model, TireData<E>& data
       }
       auto& element_data = data.elements[e];  // its outputs are scratch until the next evaluate_tire
       detail::evaluate_element(model, element_data, e, z, z_dot, true);
-      ElementLoad load;
+      element::ElementLoad load;
       const bool loaded = loads.element_load(e, x, x_dot, true, load);
       Change& change = changes[k];
       detail::element_blocks(element_data, element_motions, loaded ? &load : nullptr, true, change.mass,
@@ -394,7 +394,32 @@ void evaluate_local_jacobian_change(const TireModel<E>& model, TireData<E>& data
 template <element::ElementFormulation E>
 void evaluate_tire(const TireModel<E>& model, TireData<E>& data, const VectorX& q, const VectorX& q_dot,
                    const VectorX& q_ddot, Evaluate what = Evaluate::residual) {
-  evaluate_tire(model, data, q, q_dot, q_ddot, what, NoElementLoads{});
+  evaluate_tire(model, data, q, q_dot, q_ddot, what, element::NoElementLoads{});
 }
 
 } // namespace fetire::tire
+
+/// evaluate_tire for element policy E and element loads Loads, compiled once for fetire's own
+/// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_TIRE_ASSEMBLY_INSTANCES(kind, E, Loads)                                                            \
+  kind template void fetire::tire::evaluate_tire<E, Loads>(                                                       \
+      const fetire::tire::TireModel<E>&, fetire::tire::TireData<E>&, const fetire::VectorX&, const fetire::VectorX&, \
+      const fetire::VectorX&, fetire::tire::Evaluate, const Loads&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/contact/brush_stribeck.hpp"
+#include "fetire/contact/regularized_coulomb.hpp"
+#include "fetire/contact/road_contact.hpp"
+#include "fetire/element/corotational.hpp"
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_TIRE_ASSEMBLY_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid, fetire::element::NoElementLoads)
+FETIRE_TIRE_ASSEMBLY_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid,
+                               fetire::contact::RoadContact<fetire::contact::BrushStribeck>)
+FETIRE_TIRE_ASSEMBLY_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid,
+                               fetire::contact::RoadContact<fetire::contact::RegularizedCoulomb>)
+FETIRE_TIRE_ASSEMBLY_INSTANCES(extern, fetire::element::CorotationalTrapezoid, fetire::element::NoElementLoads)
+FETIRE_TIRE_ASSEMBLY_INSTANCES(extern, fetire::element::CorotationalTrapezoid,
+                               fetire::contact::RoadContact<fetire::contact::BrushStribeck>)
+FETIRE_TIRE_ASSEMBLY_INSTANCES(extern, fetire::element::CorotationalTrapezoid,
+                               fetire::contact::RoadContact<fetire::contact::RegularizedCoulomb>)
+#endif

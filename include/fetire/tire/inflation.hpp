@@ -194,3 +194,17 @@ InflationResult inflated_equilibrium(const TireModel<E>& model, TireData<E>& dat
 }
 
 } // namespace fetire::tire
+
+/// inflated_equilibrium for element policy E, compiled once for fetire's own programs
+/// (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_TIRE_INFLATION_INSTANCES(kind, E)                                                          \
+  kind template fetire::tire::InflationResult fetire::tire::inflated_equilibrium<E>(                      \
+      const fetire::tire::TireModel<E>&, fetire::tire::TireData<E>&, const fetire::tire::InflationOptions&, \
+      const Eigen::Matrix<double, 6, 1>&, const fetire::VectorX&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/corotational.hpp"
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_TIRE_INFLATION_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+FETIRE_TIRE_INFLATION_INSTANCES(extern, fetire::element::CorotationalTrapezoid)
+#endif

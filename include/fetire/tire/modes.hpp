@@ -61,3 +61,17 @@ TireModes tire_modes(const TireModel<E>& model, TireData<E>& data, const VectorX
 }
 
 } // namespace fetire::tire
+
+/// tire_modes for element policy E, compiled once for fetire's own programs (instances/; see
+/// FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
+#define FETIRE_TIRE_MODES_INSTANCES(kind, E)                                                              \
+  kind template fetire::tire::TireModes fetire::tire::tire_modes<E>(                                      \
+      const fetire::tire::TireModel<E>&, fetire::tire::TireData<E>&, const fetire::VectorX&, int,         \
+      fetire::solve::EigenMethod);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/corotational.hpp"
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_TIRE_MODES_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+FETIRE_TIRE_MODES_INSTANCES(extern, fetire::element::CorotationalTrapezoid)
+#endif

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "fetire/core/error.hpp"
+#include "fetire/description/tire_description.hpp"
 #include "fetire/material/laminate.hpp"
 #include "fetire/mesh/tire_mesh.hpp"
-#include "fetire/tire/description.hpp"
 
 namespace fetire {
 

@@ -14,9 +14,8 @@
 /// inertial, m) and pi_w (3-1-2 angles of the rim frame, rad). mesh.coordinate_count =
 /// 6 (n_s - 1) n_alpha + 6.
 ///
-/// Tire<Element, Material, Contact, Reduction> names the policies (DESIGN.md §3). This
-/// issue provides the element seam; the laminate is the only material; the contact policy is
-/// `NoContact` or a contact law (contact/concepts.hpp); `Full` is the only reduction so far.
+/// The coordinate map (which coordinates each element's slots read, and the Jacobians'
+/// pattern) comes from tire/coordinate_map.hpp, the one place that a reduction replaces.
 
 #include <algorithm>
 #include <array>
@@ -33,34 +32,22 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "fetire/contact/concepts.hpp"
 #include "fetire/core/error.hpp"
 #include "fetire/core/fwd.hpp"
 #include "fetire/core/parallel.hpp"
+#include "fetire/core/sparse.hpp"
+#include "fetire/description/tire_description.hpp"
 #include "fetire/element/concepts.hpp"
 #include "fetire/element/floating_frame.hpp"
 #include "fetire/material/laminate.hpp"
 #include "fetire/mesh/tire_mesh.hpp"
-#include "fetire/tire/description.hpp"
+#include "fetire/tire/coordinate_map.hpp"
 #include "fetire/tire/node_motion.hpp"
 #include "fetire/tire/shell_properties.hpp"
-
-namespace fetire {
-namespace contact {
-/// No road contact (frequency analysis, inflation, free flight).
-struct NoContact {};
-} // namespace contact
-namespace reduction {
-/// Every free node is a coordinate (the specification's full model, "f").
-struct Full {};
-} // namespace reduction
-} // namespace fetire
 
 namespace fetire::tire {
 
 using VectorX = Eigen::VectorXd;
-/// Global sparse matrices: column-major with int indices (KLU, Spectra and Eigen's solvers).
-using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Matrix24x30 = Eigen::Matrix<double, 24, 30>;
 using Matrix30 = Eigen::Matrix<double, 30, 30>;
 using Vector30 = Eigen::Matrix<double, 30, 1>;
@@ -72,12 +59,13 @@ struct TireOptions {
   double pressure = -1.0;
 };
 
-/// Immutable model of a wheel with a flexible tire, for element policy E.
+/// Immutable model of a wheel with a flexible tire, for element policy E. Its coordinate map
+/// (element slots, the Jacobians' pattern, tire/coordinate_map.hpp) is its base.
 template <element::ElementFormulation E>
-struct TireModel {
-  static_assert(std::is_same_v<typename E::Model, element::FloatingFrameModel>,
-                "TireModel builds floating-frame element models (make_tire_model); another element family "
-                "needs its own construction here");
+struct TireModel : CoordinateMap {
+  static_assert(element::PlaceableElement<E>,
+                "TireModel<E>: make_tire_model builds E::Model from each element's reference and placement "
+                "(element::PlaceableElement)");
 
   TireDescription description;
   mesh::TireMesh mesh;
@@ -92,14 +80,6 @@ struct TireModel {
   double rim_mass = 0.0;           ///< kg
   Vector3 rim_inertia = Vector3::Zero();  ///< principal moments about the wheel centre, rim frame, kg m^2
 
-  /// Global coordinate of each of an element's 30 generalised slots (6 per node, then the
-  /// rim's 6), -1 where a bead node has none.
-  std::vector<std::array<int, 30>> element_coordinates;
-  /// Index into the values of `pattern` of entry (slot a, slot b) = [a + 30 b], -1 if none.
-  std::vector<std::array<int, 900>> element_entries;
-  /// For each node, the entries of its 12 slots (own 6, rim 6): [a + 12 b], -1 if none.
-  std::vector<std::array<int, 144>> node_entries;
-  SparseMatrix pattern;  ///< the structure of dF/dq, dF/dq_dot and M (values zero)
 
   std::size_t coordinate_count() const { return mesh.coordinate_count; }
   std::size_t free_coordinate_count() const { return mesh.rim_first_coordinate; }
@@ -139,31 +119,6 @@ struct TireData {
   double kinetic_energy = 0.0;  ///< shell and rim, J
   long long evaluations = 0;
 };
-
-/// Tire<Element, Material, Contact, Reduction>: the policies of one tire type.
-template <element::ElementFormulation E, typename Material = material::Laminate,
-          typename Contact = fetire::contact::NoContact, typename Reduction = fetire::reduction::Full>
-struct Tire {
-  static_assert(std::is_same_v<Material, material::Laminate>, "the laminate is the only shell material so far");
-  static_assert(std::is_same_v<Contact, fetire::contact::NoContact> || fetire::contact::ContactLaw<Contact>,
-                "Contact: fetire::contact::NoContact or a model of fetire::contact::ContactLaw");
-  static_assert(std::is_same_v<Reduction, fetire::reduction::Full>, "reduced models are not built yet (reduction issue)");
-  using Element = E;
-  using Model = TireModel<E>;
-  using Data = TireData<E>;
-};
-
-namespace detail {
-
-/// Index of entry (row, column) in the values of a compressed column-major matrix, -1 if absent.
-inline int entry_index(const SparseMatrix& m, int row, int column) {
-  const int* begin = m.innerIndexPtr() + m.outerIndexPtr()[column];
-  const int* end = m.innerIndexPtr() + m.outerIndexPtr()[column + 1];
-  const int* it = std::lower_bound(begin, end, row);
-  return (it != end && *it == row) ? static_cast<int>(it - m.innerIndexPtr()) : -1;
-}
-
-} // namespace detail
 
 /// Builds the model: mesh, laminates, per-segment element references, element placements,
 /// lumped node masses, coordinate map and sparse pattern.
@@ -205,61 +160,21 @@ TireModel<E> make_tire_model(const TireDescription& description, const TireOptio
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     const std::size_t j = mesh.element_segment(e);
     const Matrix3 rotation = mesh.section_rotation(mesh.element_section(e));
-    element::FloatingFrameModel element_model;
+    element::FloatingFrameModel element_model;  // what a placeable element's Model is made from
     element_model.reference = model.segment_references[j];
     // Node frames are parallel to the rim frame in the undeformed tire (element-pitfalls.md 1).
     element_model.placement = element::ElementPlacement::with_aligned_nodes(
         rotation * mesh.segment_shapes[j].frame_section0, rotation * mesh.segment_shapes[j].origin_section0);
     element_model.tolerance = description.fe_options.error_tolerance;
-    model.elements.push_back(element_model);
+    model.elements.emplace_back(element_model);
     const double element_mass = mesh.segment_shapes[j].area * model.laminates[mesh.element_zone[e]].mass_per_area;
     model.shell_mass += element_mass;
     for (const std::size_t n : mesh.elements[e]) model.node_mass[n] += 0.25 * element_mass;
   }
 
-  // Coordinate slots and the sparse pattern: every pair of an element's slots.
-  const int rim = static_cast<int>(mesh.rim_first_coordinate);
-  model.element_coordinates.resize(mesh.element_count());
-  std::vector<Eigen::Triplet<double, int>> triplets;
-  triplets.reserve(mesh.element_count() * 900);
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    auto& slots = model.element_coordinates[e];
-    for (int a = 0; a < 4; ++a) {
-      const std::ptrdiff_t first = mesh.node_first_coordinate[mesh.elements[e][a]];
-      for (int k = 0; k < 6; ++k) slots[6 * a + k] = first == mesh::no_coordinate ? -1 : static_cast<int>(first) + k;
-    }
-    for (int k = 0; k < 6; ++k) slots[24 + k] = rim + k;
-    for (int b = 0; b < 30; ++b)
-      for (int a = 0; a < 30; ++a)
-        if (slots[a] >= 0 && slots[b] >= 0) triplets.emplace_back(slots[a], slots[b], 0.0);
-  }
-  const int n = static_cast<int>(mesh.coordinate_count);
-  model.pattern.resize(n, n);
-  model.pattern.setFromTriplets(triplets.begin(), triplets.end());
-  model.pattern.makeCompressed();
-  model.pattern.coeffs().setZero();
-
-  model.element_entries.resize(mesh.element_count());
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    const auto& slots = model.element_coordinates[e];
-    for (int b = 0; b < 30; ++b)
-      for (int a = 0; a < 30; ++a)
-        model.element_entries[e][a + 30 * b] =
-            (slots[a] >= 0 && slots[b] >= 0) ? detail::entry_index(model.pattern, slots[a], slots[b]) : -1;
-  }
-  model.node_entries.resize(mesh.node_count());
-  for (std::size_t node = 0; node < mesh.node_count(); ++node) {
-    std::array<int, 12> slots;
-    const std::ptrdiff_t first = mesh.node_first_coordinate[node];
-    for (int k = 0; k < 6; ++k) {
-      slots[k] = first == mesh::no_coordinate ? -1 : static_cast<int>(first) + k;
-      slots[6 + k] = rim + k;
-    }
-    for (int b = 0; b < 12; ++b)
-      for (int a = 0; a < 12; ++a)
-        model.node_entries[node][a + 12 * b] =
-            (slots[a] >= 0 && slots[b] >= 0) ? detail::entry_index(model.pattern, slots[a], slots[b]) : -1;
-  }
+  // The coordinate map of the full model (reduction/full.hpp), built in the one place that a
+  // reduction will replace.
+  static_cast<CoordinateMap&>(model) = full_coordinate_map(mesh);
   return model;
 }
 
@@ -324,3 +239,16 @@ void reset_element_frames(const TireModel<E>& model, TireData<E>& data, const Ve
 }
 
 } // namespace fetire::tire
+
+/// make_tire_model for element policy E, compiled once for fetire's own programs (instances/;
+/// see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp for the scheme).
+#define FETIRE_TIRE_MODEL_INSTANCES(kind, E)                                                          \
+  kind template fetire::tire::TireModel<E> fetire::tire::make_tire_model<E>(const fetire::TireDescription&, \
+                                                                           const fetire::tire::TireOptions&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/corotational.hpp"
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_TIRE_MODEL_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+FETIRE_TIRE_MODEL_INSTANCES(extern, fetire::element::CorotationalTrapezoid)
+#endif

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "fetire/contact/no_contact.hpp"
 #include "fetire/contact/road_contact.hpp"
 #include "fetire/core/rotation.hpp"
 #include "fetire/integrate/second_order_system.hpp"
@@ -329,16 +330,6 @@ private:
     }
   }
 
-  /// G(pi) (angular_velocity_matrix_fixed) of the 3-1-2 angles of a rotation matrix, from its
-  /// entries: A's column 1 is (-sin pi_z cos pi_x, cos pi_z cos pi_x, sin pi_x).
-  static Matrix3 rate_from_rotation(const Matrix3& a) {
-    const double cx = std::sqrt(a(0, 1) * a(0, 1) + a(1, 1) * a(1, 1)), sx = a(2, 1);
-    const double sz = -a(0, 1) / cx, cz = a(1, 1) / cx;
-    Matrix3 g;
-    g << cz, -sz * cx, 0.0, sz, cz * cx, 0.0, 0.0, sx, 1.0;
-    return g;
-  }
-
   /// symmetry_map_residual (residual = true) and symmetry_map_correction.
   void map_turned(int k, const VectorX& q_reference, const VectorX& in, VectorX& out, bool residual) const {
     const auto& mesh = model_.mesh;
@@ -356,8 +347,8 @@ private:
         // the turned rotation's entries (cos pi_x = |(a01, a11)|, column 1 = (-sz cx, cz cx, sx)).
         const Vector3 angles(q_reference.segment<3>(source + 3));
         const Matrix3 rotation = rotation_312(angles);
-        const Matrix3 rate = rate_from_rotation(rotation);
-        const Matrix3 turned_rate = rate_from_rotation(Matrix3(turn.transpose() * rotation * turn));
+        const Matrix3 rate = angular_velocity_matrix_fixed_of_rotation(rotation);
+        const Matrix3 turned_rate = angular_velocity_matrix_fixed_of_rotation(Matrix3(turn.transpose() * rotation * turn));
         if (residual) {  // forces f = R f', torques G^T R G'^-T tau'
           out.segment<3>(source) = turn * in.segment<3>(turned);
           out.segment<3>(source + 3) =

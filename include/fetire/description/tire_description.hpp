@@ -3,6 +3,7 @@
 /// Everything that describes one tire, as read from a tire file (docs/file-formats.md):
 /// profile and material zones, tread, contact, damping, FE options, pressure, rim, mesh
 /// sizes. Plain data in SI units; the model built from it (mesh, laminates) is elsewhere.
+/// It sits below the tire and the contact, which both read it (docs/architecture.md).
 
 #include <cstddef>
 #include <string>

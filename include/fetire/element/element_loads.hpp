@@ -1,8 +1,9 @@
 #pragma once
 /// \file
 /// The seam through which forces from outside the shell (the road's contact forces) enter
-/// the wheel's equations (tire/assembly.hpp): per element, a force on its four node
-/// positions and its derivatives with respect to those positions and their velocities.
+/// the wheel's equations (tire/assembly.hpp): per element, a force on its four node positions
+/// and its derivatives with respect to those positions and their velocities. It sits with the
+/// element, below both the tire that assembles the loads and the contact that makes them.
 /// Position-only loads need no moments: a force applied at a point fixed to the element's
 /// surface is carried to the nodes by virtual work (contact/bristle_tip.hpp).
 ///
@@ -15,7 +16,7 @@
 
 #include <Eigen/Core>
 
-namespace fetire::tire {
+namespace fetire::element {
 
 /// External force on an element's four node positions (inertial components).
 struct ElementLoad {
@@ -26,9 +27,9 @@ struct ElementLoad {
 
 /// A source of element loads: see the table in this header.
 template <typename L>
-concept ElementLoads = requires(const L& loads, std::size_t element, const Eigen::Matrix<double, 12, 1>& x,
+concept ElementLoads = requires(const L& loads, std::size_t element_index, const Eigen::Matrix<double, 12, 1>& x,
                                 bool jacobians, ElementLoad& load) {
-  { loads.element_load(element, x, x, jacobians, load) } -> std::convertible_to<bool>;
+  { loads.element_load(element_index, x, x, jacobians, load) } -> std::convertible_to<bool>;
 };
 
 /// No loads (a tire in the air, on the frequency rig, inflating).
@@ -41,4 +42,4 @@ struct NoElementLoads {
 
 static_assert(ElementLoads<NoElementLoads>);
 
-} // namespace fetire::tire
+} // namespace fetire::element

@@ -1,0 +1,5 @@
+// The element's evaluation, compiled once for fetire's own programs (element/floating_frame.hpp,
+// FETIRE_ELEMENT_INSTANCES): both element policies share it.
+#include "fetire/element/floating_frame.hpp"
+
+FETIRE_ELEMENT_INSTANCES()

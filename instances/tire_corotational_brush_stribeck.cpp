@@ -1,0 +1,8 @@
+// The assembly of a tire of CorotationalTrapezoid elements on the road with the BrushStribeck law,
+// compiled once for fetire's own programs (tire/assembly.hpp, FETIRE_TIRE_ASSEMBLY_INSTANCES).
+#include "fetire/contact/brush_stribeck.hpp"
+#include "fetire/contact/road_contact.hpp"
+#include "fetire/element/corotational.hpp"
+#include "fetire/tire/assembly.hpp"
+
+FETIRE_TIRE_ASSEMBLY_INSTANCES(, fetire::element::CorotationalTrapezoid, fetire::contact::RoadContact<fetire::contact::BrushStribeck>)
