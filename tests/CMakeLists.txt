@@ -13,6 +13,14 @@ set(FETIRE_TEST_DEFINITIONS
   FETIRE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
 
+# One precompiled header of what every test parses (Catch2, Eigen), built once and reused by
+# every test program: they share its compile options and definitions.
+add_library(fetire_test_pch OBJECT precompiled.cpp)
+target_link_libraries(fetire_test_pch PRIVATE fetire::fetire fetire_instances Catch2::Catch2)
+target_compile_definitions(fetire_test_pch PRIVATE ${FETIRE_TEST_DEFINITIONS})
+target_compile_options(fetire_test_pch PRIVATE -Wall -Wextra -Wpedantic)
+target_precompile_headers(fetire_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Geometry> <Eigen/SparseCore>)
+
 foreach(group core material mesh io road element shell tire solve integrate contact rig massless)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/*.cpp)
   if(sources)
@@ -20,6 +28,7 @@ foreach(group core material mesh io road element shell tire solve integrate cont
     target_link_libraries(test_${group} PRIVATE fetire::fetire fetire_instances Catch2::Catch2)
     target_compile_definitions(test_${group} PRIVATE ${FETIRE_TEST_DEFINITIONS})
     target_compile_options(test_${group} PRIVATE -Wall -Wextra -Wpedantic)
+    target_precompile_headers(test_${group} REUSE_FROM fetire_test_pch)
     # --warn NoTests: a test whose name ctest mangles (a ";" splits it into two) matches no test case
     # and must fail, not pass in no time.
     catch_discover_tests(test_${group} TEST_PREFIX "${group}: " EXTRA_ARGS --warn NoTests)

@@ -33,6 +33,7 @@ public:
   /// Replaces the plain correction `update` (f_k, taken at the iterate x) by the accelerated
   /// one x_{k+1} - x_k. `weight` scales each coordinate in the least-squares problem (the
   /// iteration's error norm).
+  template <typename = void>  // compiled only where it is used (docs/architecture.md)
   void accelerate(const Eigen::VectorXd& x, const Eigen::VectorXd& weight, Eigen::VectorXd& update) {
     if (depth_ == 0) return;
     if (differences_x_.rows() != x.size()) {

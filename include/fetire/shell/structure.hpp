@@ -193,7 +193,8 @@ inline ElementGeometry element_geometry(const std::array<Vector3, 4>& p, const s
 
 /// Rotation vector [rad] of the rotation with 3-1-2 angles pi: axis times angle, angle in
 /// [0, pi] (a full turn gives zero). For small rotations it equals the angles.
-inline Vector3 rotation_vector(const Vector3& angles) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+Vector3 rotation_vector(const Vector3& angles) {
   const Eigen::AngleAxisd axis_angle(rotation_312(angles));
   return axis_angle.angle() * axis_angle.axis();
 }

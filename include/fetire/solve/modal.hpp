@@ -124,7 +124,8 @@ inline void check_square(const SparseMatrix& A, const std::string& name, Eigen::
 /// \return the modes, omega^2 ascending, shapes with Phi^T M Phi = I
 /// \throws ArgumentError on a bad count, size or non-finite entry; NumericalError when
 ///   Spectra does not converge or K_s - sigma M cannot be factorised, or the dense solve fails
-inline NaturalModes natural_modes(const SparseMatrix& K, const SparseMatrix& M, const NaturalModeOptions& options = {}) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+NaturalModes natural_modes(const SparseMatrix& K, const SparseMatrix& M, const NaturalModeOptions& options = {}) {
   const Eigen::Index n = K.rows();
   require_argument(n >= 1, "natural_modes: K rows", n, ">= 1");
   detail::check_square(K, "natural_modes: K", n);
@@ -247,8 +248,9 @@ inline NaturalModes natural_modes(const SparseMatrix& K, const SparseMatrix& M, 
 /// \return eigenvalues (complex pairs by |lambda|, then real ones) and the reduced matrices
 /// \throws ArgumentError on sizes or non-finite entries; NumericalError when M_r is singular
 ///   or the dense eigen solve fails
-inline ReducedEigenvalues reduced_eigenvalues(const SparseMatrix& M, const SparseMatrix& D, const SparseMatrix& K,
-                                              const Eigen::MatrixXd& Phi, const ReducedEigenOptions& options = {}) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+ReducedEigenvalues reduced_eigenvalues(const SparseMatrix& M, const SparseMatrix& D, const SparseMatrix& K,
+                                       const Eigen::MatrixXd& Phi, const ReducedEigenOptions& options = {}) {
   const Eigen::Index n = M.rows();
   require_argument(n >= 1, "reduced_eigenvalues: M rows", n, ">= 1");
   detail::check_square(M, "reduced_eigenvalues: M", n);
@@ -315,8 +317,9 @@ inline ReducedEigenvalues reduced_eigenvalues(const SparseMatrix& M, const Spars
 /// the frequencies are those of natural_modes(); for an unsymmetric K they differ from them
 /// by the effect of the skew part (33.3.13.2.2), and a complex lambda with Re > 0 marks a
 /// flutter instability.
-inline ReducedEigenvalues refined_frequencies(const SparseMatrix& M, const SparseMatrix& K, const Eigen::MatrixXd& Phi,
-                                              const ReducedEigenOptions& options = {}) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+ReducedEigenvalues refined_frequencies(const SparseMatrix& M, const SparseMatrix& K, const Eigen::MatrixXd& Phi,
+                                       const ReducedEigenOptions& options = {}) {
   return reduced_eigenvalues(M, SparseMatrix(), K, Phi, options);
 }
 

@@ -122,15 +122,17 @@ struct NodeMotion {
 };
 
 /// Value of a node's motion only (no derivatives).
-inline NodeMotionT<double> node_motion_value(const Vector3& reference_position, const Vector12& x,
-                                            const Vector12& x_dot, const Vector12& x_ddot) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+NodeMotionT<double> node_motion_value(const Vector3& reference_position, const Vector12& x,
+                                     const Vector12& x_dot, const Vector12& x_ddot) {
   return node_motion<double>(reference_position, x, x_dot, x_ddot);
 }
 
 /// A node's motion and its derivatives, by one forward pass in dual numbers over (x, x_dot)
 /// (24 directions; the kernel is a few hundred operations).
-inline NodeMotion node_motion_with_derivatives(const Vector3& reference_position, const Vector12& x,
-                                               const Vector12& x_dot, const Vector12& x_ddot) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+NodeMotion node_motion_with_derivatives(const Vector3& reference_position, const Vector12& x,
+                                        const Vector12& x_dot, const Vector12& x_ddot) {
   using AD = Dual<24>;
   Eigen::Matrix<AD, 12, 1> x_ad, x_dot_ad, x_ddot_ad;
   for (int k = 0; k < 12; ++k) {
@@ -159,7 +161,8 @@ inline NodeMotion node_motion_with_derivatives(const Vector3& reference_position
 
 /// d(J^T g)/dx at fixed g: the geometric part of the derivative of the generalised force
 /// J^T g of an absolute nodal force g (12 x 12, row = generalised coordinate, column = x_n).
-inline Matrix12 generalized_force_derivative(const NodeMotion& motion, const Vector6& g) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+Matrix12 generalized_force_derivative(const NodeMotion& motion, const Vector6& g) {
   Matrix12 out;
   for (int n = 0; n < 12; ++n) out.col(n) = motion.jacobian_q[n].transpose() * g;
   return out;

@@ -34,7 +34,8 @@ struct ElementPressureForce {
 
 /// \param pressure gauge pressure p, Pa
 /// \param x the element's four node positions (any one frame), m
-inline ElementPressureForce element_pressure_force(double pressure, const std::array<Vector3, 4>& x) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+ElementPressureForce element_pressure_force(double pressure, const std::array<Vector3, 4>& x) {
   const double share = 0.25 * pressure;
   const Vector3 d1 = x[2] - x[0], d2 = x[3] - x[1];
   ElementPressureForce out;

@@ -42,8 +42,9 @@ struct RimInertia {
   Eigen::Matrix<double, 6, 6> mass;         ///< d force / dx_ddot: blockdiag(m I, G'^T J G')
 };
 
-inline RimInertia rim_inertia(double mass, const Vector3& inertia, const Eigen::Matrix<double, 6, 1>& x,
-                              const Eigen::Matrix<double, 6, 1>& x_dot, const Eigen::Matrix<double, 6, 1>& x_ddot) {
+template <typename = void>  // compiled only where it is used (docs/architecture.md)
+RimInertia rim_inertia(double mass, const Vector3& inertia, const Eigen::Matrix<double, 6, 1>& x,
+                       const Eigen::Matrix<double, 6, 1>& x_dot, const Eigen::Matrix<double, 6, 1>& x_ddot) {
   using AD = Dual<12>;
   Eigen::Matrix<AD, 6, 1> x_ad, x_dot_ad, x_ddot_ad;
   for (int k = 0; k < 6; ++k) {
