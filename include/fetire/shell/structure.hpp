@@ -62,9 +62,6 @@
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
-#include <Spectra/MatOp/SparseSymMatProd.h>
-#include <Spectra/MatOp/SymShiftInvert.h>
-#include <Spectra/SymGEigsShiftSolver.h>
 
 #include "fetire/core/error.hpp"
 #include "fetire/core/fwd.hpp"
@@ -74,6 +71,7 @@
 #include "fetire/element/floating_frame.hpp"
 #include "fetire/element/linear_shell.hpp"
 #include "fetire/material/laminate.hpp"
+#include "fetire/solve/modal.hpp"
 
 namespace fetire::shell {
 
@@ -809,11 +807,11 @@ const std::vector<LoadIncrement>& nonlinear_static(const ShellModel<E>& model, S
 
 /// The lowest natural frequencies at the reference state (q_ref, q_dot = 0): K x = omega^2 M
 /// x on the free coordinates with K = sum dk_e/dq (symmetrised, 1/2 (K + K^T): the automatic
-/// derivatives are symmetric only to round-off, and Spectra reads one triangle) and M = sum
-/// M_e; loads and damping play no part. Spectra's SymGEigsShiftSolver in shift-invert mode
-/// with SymShiftInvert<double, Sparse, Sparse> (SparseLU of K - sigma M) and
-/// SparseSymMatProd (M).
-/// \return data.modes: omega^2 ascending, frequencies in Hz, M-normalised shapes
+/// derivatives are symmetric only to round-off) and M = sum M_e; loads and damping play no
+/// part. Solved by solve::natural_modes (solve/modal.hpp): Spectra's shift-invert Lanczos,
+/// the shift chosen there when options.shift is NaN (see ModalOptions::shift).
+/// \return data.modes: omega^2 ascending, frequencies in Hz, M-normalised shapes over all
+///         coordinates (fixed ones 0), each with its largest entry positive
 /// \throws ArgumentError on a bad count; NumericalError when Spectra does not converge
 template <ShellElement E>
 const ModalResult& natural_frequencies(const ShellModel<E>& model, ShellData<E>& data, const ModalOptions& options = {}) {
@@ -823,64 +821,22 @@ const ModalResult& natural_frequencies(const ShellModel<E>& model, ShellData<E>&
   SparseMatrix k, m;
   detail::free_block(model, data.stiffness, k);
   detail::free_block(model, data.mass, m);
-  k = 0.5 * (k + SparseMatrix(k.transpose()));
-  k.makeCompressed();
-  double shift = options.shift;
-  if (std::isnan(shift)) {
-    double ratio = std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < k.rows(); ++i)
-      if (m.coeff(i, i) > 0.0) ratio = std::min(ratio, std::abs(k.coeff(i, i)) / m.coeff(i, i));
-    shift = std::isfinite(ratio) && ratio > 0.0 ? -1e-6 * ratio : -1.0;
-  }
-  require_argument(std::isfinite(shift), "ModalOptions.shift [rad^2/s^2]", shift, "a finite number or NaN (automatic)");
-  using ShiftInvert = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
-  using MassProduct = Spectra::SparseSymMatProd<double>;
-  ShiftInvert op(k, m);
-  MassProduct mass_product(m);
-  const Eigen::Index n = model.free_count;
-  const Eigen::Index ncv = std::min<Eigen::Index>(n, std::max<Eigen::Index>(2 * options.count + 1, options.count + 20));
-  VectorX values;
-  MatrixX vectors;
-  long long operations = 0;
-  {
-    bool converged = false;
-    try {  // Spectra throws std::invalid_argument when K - shift M cannot be factorised
-      Spectra::SymGEigsShiftSolver<ShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert> eigs(
-          op, mass_product, options.count, ncv, shift);
-      eigs.init();
-      eigs.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.tolerance);
-      converged = eigs.info() == Spectra::CompInfo::Successful;
-      operations += eigs.num_operations();
-      if (converged) {
-        values = eigs.eigenvalues();
-        vectors = eigs.eigenvectors();
-      }
-    } catch (const std::invalid_argument& error) {
-      throw NumericalError(std::string("natural_frequencies: Spectra failed: ") + error.what() +
-                           " (K - shift M singular at shift = " + std::to_string(shift) +
-                           " rad^2/s^2? choose another ModalOptions.shift)");
-    }
-    if (!converged)
-      throw NumericalError("natural_frequencies: Spectra's shift-invert Lanczos did not converge in " +
-                           std::to_string(options.max_iterations) + " restarts to the tolerance " +
-                           std::to_string(options.tolerance) + " (shift = " + std::to_string(shift) + " rad^2/s^2)");
-  }
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return values[a] < values[b]; });
+  solve::NaturalModeOptions modal;
+  modal.count = options.count;
+  modal.shift = options.shift;
+  modal.max_iterations = options.max_iterations;
+  modal.tolerance = options.tolerance;
+  modal.method = solve::EigenMethod::shift_invert_lanczos;
+  const solve::NaturalModes modes = solve::natural_modes(k, m, modal);
   ModalResult& out = data.modes;
-  out.shift = shift;
-  out.operations = operations;
-  out.eigenvalues.resize(values.size());
-  out.frequencies_hz.resize(values.size());
-  out.shapes = MatrixX::Zero(model.coordinate_count, values.size());
-  for (Eigen::Index j = 0; j < values.size(); ++j) {
-    const double lambda = values[order[static_cast<std::size_t>(j)]];
-    out.eigenvalues[j] = lambda;
-    out.frequencies_hz[j] = std::copysign(std::sqrt(std::abs(lambda)), lambda) / (2.0 * pi);
+  out.shift = modes.shift;
+  out.operations = modes.operations;
+  out.eigenvalues = modes.eigenvalues;
+  out.frequencies_hz = modes.frequencies_hz;
+  out.shapes = MatrixX::Zero(model.coordinate_count, modes.eigenvalues.size());
+  for (Eigen::Index j = 0; j < modes.eigenvalues.size(); ++j)
     for (Eigen::Index i = 0; i < model.coordinate_count; ++i)
-      if (model.free_index[i] >= 0) out.shapes(i, j) = vectors(model.free_index[i], order[static_cast<std::size_t>(j)]);
-  }
+      if (model.free_index[i] >= 0) out.shapes(i, j) = modes.shapes(model.free_index[i], j);
   return out;
 }
 
