@@ -80,7 +80,6 @@ struct TireModel : CoordinateMap {
   double rim_mass = 0.0;           ///< kg
   Vector3 rim_inertia = Vector3::Zero();  ///< principal moments about the wheel centre, rim frame, kg m^2
 
-
   std::size_t coordinate_count() const { return mesh.coordinate_count; }
   std::size_t free_coordinate_count() const { return mesh.rim_first_coordinate; }
   int rim_first() const { return static_cast<int>(mesh.rim_first_coordinate); }
