@@ -35,6 +35,14 @@ foreach(group core material mesh io road element shell tire solve integrate cont
   endif()
 endforeach()
 
+# Generalized-alpha's step loop allocates nothing: a program of its own, since it replaces
+# malloc (glibc) to count every allocation of the process; no precompiled header, no instances.
+add_executable(test_integrate_allocations integrate/allocations/test_generalized_alpha_allocations.cpp
+               $<TARGET_OBJECTS:fetire_catch_main>)
+target_link_libraries(test_integrate_allocations PRIVATE fetire::fetire Catch2::Catch2)
+target_compile_options(test_integrate_allocations PRIVATE -Wall -Wextra -Wpedantic)
+catch_discover_tests(test_integrate_allocations TEST_PREFIX "integrate: " EXTRA_ARGS --warn NoTests)
+
 # The shell tests run the built command-line program (fetire shell) on problem files they write.
 # The program is a link-time dependency, not add_dependencies(): that would hold back the
 # compilation of test_shell's objects until fetire_cli is built (minutes, on two cores).

@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/SparseLU>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

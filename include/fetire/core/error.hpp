@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace fetire {
@@ -55,17 +56,18 @@ public:
 namespace detail {
 /// Formats `name = value (expected ...)` for ArgumentError messages.
 template <typename T>
-std::string argument_message(const std::string& name, const T& value, const std::string& expected) {
+std::string argument_message(std::string_view name, const T& value, std::string_view expected) {
   std::ostringstream out;
   out << name << " = " << value << ": expected " << expected;
   return out.str();
 }
 } // namespace detail
 
-/// Throws ArgumentError unless `condition` holds.
+/// Throws ArgumentError unless `condition` holds. The texts are views, so that a check on a
+/// hot path with literal texts costs no allocation; a text built by the caller is built
+/// whether the check fails or not (build it only once the condition failed, where that matters).
 template <typename T>
-void require_argument(bool condition, const std::string& name, const T& value,
-                      const std::string& expected) {
+void require_argument(bool condition, std::string_view name, const T& value, std::string_view expected) {
   if (!condition) throw ArgumentError(detail::argument_message(name, value, expected));
 }
 

@@ -264,9 +264,11 @@ public:
   /// \throws ArgumentError for a wrong size or without a factorisation (factorize() false
   ///         or not called); Error when KLU fails.
   void solve(Eigen::Ref<Eigen::VectorXd> b_in_x_out) {
-    require_argument(factorized_, "KluSolver::solve: factorized()", factorized_,
-                     "a successful factorize() before solve()" + (error_.empty() ? "" : " (last: " + error_ + ")"));
-    require_argument(b_in_x_out.size() == n_, "KluSolver::solve: b.size()", b_in_x_out.size(), std::to_string(n_));
+    if (!factorized_)  // the message only on failure: solve() is called in every Newton iteration
+      require_argument(false, "KluSolver::solve: factorized()", factorized_,
+                       "a successful factorize() before solve()" + (error_.empty() ? "" : " (last: " + error_ + ")"));
+    if (b_in_x_out.size() != n_)
+      require_argument(false, "KluSolver::solve: b.size()", b_in_x_out.size(), std::to_string(n_));
     if (n_ == 0) return;
     if (klu_solve(symbolic_, numeric_, n_, 1, b_in_x_out.data(), &common_) == 0)
       throw Error("KluSolver::solve: klu_solve failed (" + status_name(common_.status) + ")");

@@ -12,6 +12,8 @@
 /// without any extra residual or solve. docs/theory/integrators.md "Anderson acceleration".
 
 #include <algorithm>
+#include <cstddef>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/QR>
@@ -36,11 +38,7 @@ public:
   template <typename = void>  // compiled only where it is used (docs/architecture.md)
   void accelerate(const Eigen::VectorXd& x, const Eigen::VectorXd& weight, Eigen::VectorXd& update) {
     if (depth_ == 0) return;
-    if (differences_x_.rows() != x.size()) {
-      differences_x_.resize(x.size(), depth_);
-      differences_f_.resize(x.size(), depth_);
-      clear();
-    }
+    if (differences_x_.rows() != x.size()) size_workspaces(x.size());
     if (has_previous_) {
       differences_x_.col(next_) = x - previous_x_;
       differences_f_.col(next_) = update - previous_f_;
@@ -51,21 +49,77 @@ public:
     previous_f_ = update;
     has_previous_ = true;
     if (count_ == 0) return;
-    const Eigen::MatrixXd weighted = weight.asDiagonal() * differences_f_.leftCols(count_);
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(weighted);
-    // Nearly dependent differences (an iteration that has stagnated) are dropped rather than
-    // amplified: columns below 1e-8 of the largest pivot count as zero.
-    qr.setThreshold(1e-8);
-    const Eigen::VectorXd gamma = qr.solve(Eigen::VectorXd(weight.cwiseProduct(update)));
-    update -= (differences_x_.leftCols(count_) + differences_f_.leftCols(count_)) * gamma;
+    // gamma = argmin || W (f_k - dF gamma) || by column-pivoted Householder QR, one
+    // decomposition per history length (sized once: no allocation in the step loop).
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = decompositions_[static_cast<std::size_t>(count_ - 1)];
+    qr.compute(weight.asDiagonal() * differences_f_.leftCols(count_));
+    right_side_ = weight.cwiseProduct(update);
+    // The least-squares solution as Eigen's ColPivHouseholderQR::solve computes it (Q^T b,
+    // then R on its nonzero pivots, then the column permutation), written out so that it
+    // needs no temporary. Eigen drops pivots below machine precision only
+    // (nonzeroPivots()): nearly dependent differences of a stagnated iteration are kept.
+    const Eigen::Index pivots = qr.nonzeroPivots();
+    Eigen::VectorBlock<Eigen::VectorXd> gamma = solution_.head(count_);
+    if (pivots == 0) {
+      gamma.setZero();
+    } else {
+      // Q^T b: the reflectors H_0 .. H_{pivots-1} in turn (HouseholderSequence::applyThisOnTheLeft).
+      for (Eigen::Index k = 0; k < pivots; ++k) {
+        const Eigen::Index rows = x.size() - k;
+        Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, Eigen::Dynamic> part(right_side_, k, 0, rows, 1);
+        const Eigen::Block<const Eigen::MatrixXd, Eigen::Dynamic, 1> essential(qr.matrixQR(), k + 1, k, rows - 1, 1);
+        apply_reflector(part, essential, qr.hCoeffs().coeff(k));
+      }
+      qr.matrixQR().topLeftCorner(pivots, pivots).template triangularView<Eigen::Upper>().solveInPlace(
+          right_side_.head(pivots));
+      const auto& permutation = qr.colsPermutation().indices();
+      for (Eigen::Index i = 0; i < pivots; ++i) gamma(permutation(i)) = right_side_(i);
+      for (Eigen::Index i = pivots; i < count_; ++i) gamma(permutation(i)) = 0.0;
+    }
+    combined_.leftCols(count_) = differences_x_.leftCols(count_) + differences_f_.leftCols(count_);
+    update.noalias() -= combined_.leftCols(count_) * gamma;
   }
 
 private:
   int depth_;
   int count_ = 0, next_ = 0;
   bool has_previous_ = false;
-  Eigen::VectorXd previous_x_, previous_f_;
-  Eigen::MatrixXd differences_x_, differences_f_;
+  Eigen::VectorXd previous_x_, previous_f_, right_side_, solution_, scaled_essential_;
+  Eigen::MatrixXd differences_x_, differences_f_, combined_;
+  std::vector<Eigen::ColPivHouseholderQR<Eigen::MatrixXd>> decompositions_;  // [c - 1]: for c columns
+
+  /// part <- (I - tau v v^T) part, v = (1, essential): MatrixBase::applyHouseholderOnTheLeft
+  /// with the same operations in the same order (so the same rounding), but tau v kept in a
+  /// workspace instead of a temporary.
+  template <typename Part, typename Essential>
+  void apply_reflector(Part& part, const Essential& essential, double tau) {
+    if (part.rows() == 1) {
+      part *= 1.0 - tau;
+      return;
+    }
+    if (tau == 0.0) return;
+    double projection_value = 0.0;
+    Eigen::Map<Eigen::Matrix<double, 1, Eigen::Dynamic>> projection(&projection_value, 1);
+    Eigen::Block<Part, Eigen::Dynamic, Eigen::Dynamic> bottom(part, 1, 0, part.rows() - 1, 1);
+    projection.noalias() = essential.adjoint() * bottom;
+    projection += part.row(0);
+    part.row(0) -= tau * projection;
+    auto scaled = scaled_essential_.head(part.rows() - 1);
+    scaled = tau * essential;
+    bottom.noalias() -= scaled * projection;
+  }
+
+  void size_workspaces(Eigen::Index n) {
+    differences_x_.resize(n, depth_);
+    differences_f_.resize(n, depth_);
+    combined_.resize(n, depth_);
+    right_side_.resize(n);
+    scaled_essential_.resize(n);
+    solution_.resize(depth_);
+    decompositions_.clear();
+    decompositions_.reserve(static_cast<std::size_t>(depth_));
+    for (int c = 1; c <= depth_; ++c) decompositions_.emplace_back(n, c);
+  }
 };
 
 } // namespace fetire::integrate

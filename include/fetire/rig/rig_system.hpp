@@ -141,3 +141,10 @@ private:
 };
 
 } // namespace fetire::rig
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+// The rig's integrator on its system, compiled once (instances/rig_integrator.cpp).
+#include "fetire/element/craig_bampton.hpp"
+#include "fetire/integrate/generalized_alpha.hpp"
+FETIRE_GENERALIZED_ALPHA_INSTANCES(extern, fetire::rig::RigSystem<fetire::element::CraigBamptonTrapezoid>)
+#endif
