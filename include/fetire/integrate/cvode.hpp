@@ -36,6 +36,7 @@
 #include "fetire/integrate/integrator.hpp"
 #include "fetire/integrate/second_order_system.hpp"
 #include "fetire/integrate/sundials_common.hpp"
+#include "fetire/integrate/sundials_shell.hpp"
 
 namespace fetire::integrate {
 
@@ -157,19 +158,23 @@ void cvode_error_handler(int code, const char* module, const char* function, cha
   fetire::detail::keep_solver_message(*static_cast<CvodeData<S>*>(user_data), module, function, message, "CVODE");
 }
 
-inline std::string cvode_flag_name(long flag) { return take_flag_name(CVodeGetReturnFlagName(flag), "CVODE", flag); }
-
-inline void cvode_check(int flag, const char* call) {
-  if (flag < 0) throw NumericalError(std::string("CVODE: ") + call + " failed with " + cvode_flag_name(flag));
-}
-
 } // namespace detail
 
 /// The SUNDIALS CVODE integrator (BDF, Newton, KLU through block elimination) over a
-/// SecondOrderSystem (models Integrator, see integrate/integrator.hpp). Needs a mass matrix
-/// that is nonsingular at every state (every coordinate has inertia).
+/// SecondOrderSystem (models Integrator, see integrate/integrator.hpp); step, reset, the state
+/// and the statistics are those of detail::SundialsShell. Needs a mass matrix that is
+/// nonsingular at every state (every coordinate has inertia).
+///
+/// q_ddot() is the derivative of CVODE's interpolant of v at the new time (no extra
+/// evaluation). In statistics(), residual_evaluations and jacobian_evaluations count this
+/// integrator's system.evaluate calls without / with Jacobians (with constant_mass = false
+/// every right-hand side is one with Jacobians); factorizations are those of N
+/// (CVodeGetNumLinSolvSetups), not of M.
 template <SecondOrderSystem S>
-class Cvode {
+class Cvode : public detail::SundialsShell<Cvode<S>, S, CvodeOptions, detail::CvodeData<S>> {
+  using Shell = detail::SundialsShell<Cvode<S>, S, CvodeOptions, detail::CvodeData<S>>;
+  friend Shell;
+
 public:
   using Options = CvodeOptions;
   using System = S;
@@ -183,190 +188,98 @@ public:
   /// \param q_dot0 rates, n entries (m/s, rad/s)
   /// \throws ArgumentError on bad options or sizes; NumericalError when the mass matrix is singular
   Cvode(S& system, const Options& options, double t0, const Eigen::VectorXd& q0, const Eigen::VectorXd& q_dot0)
-      : system_(system), options_(options) {
-    detail::check_sundials_options(options_, "Cvode");
-    require_argument(options_.jacobian_evaluation_steps >= 0, "Cvode::Options.jacobian_evaluation_steps",
-                     options_.jacobian_evaluation_steps, ">= 0 (0: the factorization limit)");
-    require_argument(options_.delta_gamma_setup >= 0.0 && std::isfinite(options_.delta_gamma_setup),
-                     "Cvode::Options.delta_gamma_setup", options_.delta_gamma_setup, ">= 0 (0: CVODE's default 0.3)");
-    const auto pattern = detail::first_evaluation(system_, "Cvode", t0, q0, q_dot0);
-    n_ = pattern.n;
-    data_ = std::make_unique<detail::CvodeData<S>>(system_, pattern, options_.constant_mass);
-    data_->jacobian_evaluations = 1;
-    atol_ = detail::absolute_tolerance_vector(system_, options_);
-    create(t0, q0, q_dot0);
+      : Shell(system, options) {
+    require_argument(options.jacobian_evaluation_steps >= 0, "Cvode::Options.jacobian_evaluation_steps",
+                     options.jacobian_evaluation_steps, ">= 0 (0: the factorization limit)");
+    require_argument(options.delta_gamma_setup >= 0.0 && std::isfinite(options.delta_gamma_setup),
+                     "Cvode::Options.delta_gamma_setup", options.delta_gamma_setup, ">= 0 (0: CVODE's default 0.3)");
+    this->start(detail::NewtonForm::ode, t0, q0, q_dot0, options.constant_mass);
+    create(t0);
   }
 
   Cvode(const Cvode&) = delete;
   Cvode& operator=(const Cvode&) = delete;
   Cvode(Cvode&&) noexcept = default;  ///< the callbacks' data stays where it is (on the heap)
-  ~Cvode() { release(); }
 
-  /// Takes one accepted CVODE step (CV_ONE_STEP, never beyond t_stop), calls
-  /// system.accept_step(t, q, q_dot) after it and returns the new time, s.
-  /// \throws ArgumentError unless t_stop > time(); IntegrationError (time and step of the last
-  ///   accepted state, the CVODE flag name and the last evaluation failure) when CVODE gives
-  ///   up; any non-fetire exception of the system, unchanged. The state stays at the last
-  ///   accepted step.
-  double step(double t_stop) {
-    require_argument(t_stop > t_, "Cvode::step: t_stop", t_stop, "> time() = " + std::to_string(t_) + " s");
-    void* mem = memory_.get();
-    detail::cvode_check(CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime");
-    data_->clear();
-    sunrealtype t_return = t_;
-    const int flag = CVode(mem, t_stop, y_.get(), &t_return, CV_ONE_STEP);
-    update_statistics();
-    fetire::detail::rethrow_callback_failure(*data_);
-    if (flag < 0) {
-      const bool linear_solver_failed = flag == CV_LSETUP_FAIL || flag == CV_LSOLVE_FAIL;
-      long linear_flag = 0;
-      if (linear_solver_failed) CVodeGetLastLinFlag(mem, &linear_flag);
-      sunrealtype h = 0.0;
-      CVodeGetCurrentStep(mem, &h);
-      throw IntegrationError(name, t_, h,
-                             detail::step_failure_cause(detail::cvode_flag_name(flag), linear_solver_failed,
-                                                        linear_flag, *data_));
-    }
-    if (flag != CV_TSTOP_RETURN && !(t_return > t_))
-      throw IntegrationError(name, t_, statistics_.last_step, "no progress: t + h == t in floating point");
-    t_ = (flag == CV_TSTOP_RETURN) ? t_stop : t_return;
-    const double* y = N_VGetArrayPointer(y_.get());
-    q_ = Eigen::Map<const Eigen::VectorXd>(y, n_);
-    q_dot_ = Eigen::Map<const Eigen::VectorXd>(y + n_, n_);
-    // The acceleration of CVODE's interpolating polynomial at t (no extra evaluation).
-    if (CVodeGetDky(mem, t_return, 1, dky_.get()) == CV_SUCCESS)
-      q_ddot_ = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(dky_.get()) + n_, n_);
-    system_.accept_step(t_, q_, q_dot_);
-    return t_;
-  }
-
-  /// Restarts from (t, q, q_dot) by CVodeReInit: forgets the BDF history and the saved
-  /// Jacobians, keeps the statistics and the options (and KLU's analysis of the fixed
-  /// pattern: the first step after it refactorizes N).
-  void reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
-    detail::check_state("Cvode::reset", n_, q, q_dot, t);
-    base_ = statistics_;
-    set_state(t, q, q_dot);
-    data_->newton->have_jacobians = false;
-    detail::cvode_check(CVodeReInit(memory_.get(), t, y_.get()), "CVodeReInit");
-  }
-
-  double time() const { return t_; }                        ///< s
-  const Eigen::VectorXd& q() const { return q_; }           ///< coordinates after the last step
-  const Eigen::VectorXd& q_dot() const { return q_dot_; }   ///< rates v (the CVODE state)
-  const Eigen::VectorXd& q_ddot() const { return q_ddot_; } ///< derivative of CVODE's interpolant of v
-  /// Counters since construction (kept across reset). residual_evaluations and
-  /// jacobian_evaluations count this integrator's system.evaluate calls (without / with
-  /// Jacobians; with constant_mass = false every right-hand side is one with Jacobians);
-  /// factorizations are those of N (CVodeGetNumLinSolvSetups), not of M.
-  const IntegratorStatistics& statistics() const { return statistics_; }
-  const Options& options() const { return options_; }
-  /// The absolute tolerances given to CVodeSVtolerances, 2n entries: for q (m, rad) then v.
-  const Eigen::VectorXd& absolute_tolerances() const { return atol_; }
   /// CVODE's memory, for settings this class does not wrap (use with care).
-  void* cvode_memory() const { return memory_.get(); }
+  void* cvode_memory() const { return this->memory_.get(); }
 
 private:
-  struct MemoryFree {
-    void operator()(void* m) const { CVodeFree(&m); }
+  static constexpr detail::SundialsCalls calls{
+      .shell = "Cvode",
+      .flag_name = CVodeGetReturnFlagName,
+      .free_memory = CVodeFree,
+      .stop_time = {CVodeSetStopTime, "CVodeSetStopTime"},
+      .initial_step = {CVodeSetInitStep, "CVodeSetInitStep"},
+      .max_step = {CVodeSetMaxStep, "CVodeSetMaxStep"},
+      .min_step = {CVodeSetMinStep, "CVodeSetMinStep"},
+      .max_order = {CVodeSetMaxOrd, "CVodeSetMaxOrd"},
+      .max_nonlinear_iterations = {CVodeSetMaxNonlinIters, "CVodeSetMaxNonlinIters"},
+      .max_error_test_failures = {CVodeSetMaxErrTestFails, "CVodeSetMaxErrTestFails"},
+      .max_convergence_failures = {CVodeSetMaxConvFails, "CVodeSetMaxConvFails"},
+      .current_step = CVodeGetCurrentStep,
+      .last_linear_flag = CVodeGetLastLinFlag,
+      .linear_setup_failed = CV_LSETUP_FAIL,
+      .linear_solve_failed = CV_LSOLVE_FAIL,
+      .stop_time_returned = CV_TSTOP_RETURN,
+      .counters = {CVodeGetNumSteps, CVodeGetNumErrTestFails, CVodeGetNumNonlinSolvConvFails,
+                   CVodeGetNumLinSolvSetups, CVodeGetNumNonlinSolvIters, CVodeGetLastStep},
   };
 
-  static constexpr detail::SundialsCounters counters{CVodeGetNumSteps, CVodeGetNumErrTestFails,
-                                                     CVodeGetNumNonlinSolvConvFails, CVodeGetNumLinSolvSetups,
-                                                     CVodeGetNumNonlinSolvIters, CVodeGetLastStep};
+  /// CVode in CV_ONE_STEP mode (CVODE itself keeps the decomposition: CVodeSetLSetupFrequency).
+  int solve_step(double t_stop, sunrealtype& t_return) {
+    return CVode(this->memory_.get(), t_stop, this->y_.get(), &t_return, CV_ONE_STEP);
+  }
 
-  void set_state(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
-    auto& d = *data_;
+  /// The derivative of CVODE's interpolating polynomial at t_return into y_dot_.
+  bool read_derivative(double t_return) {
+    return CVodeGetDky(this->memory_.get(), t_return, 1, this->y_dot_.get()) == CV_SUCCESS;
+  }
+
+  /// a = M^-1 (-F(t, q, q_dot, 0)), always with M here: it is also the factorization used by
+  /// constant_mass.
+  Eigen::VectorXd initial_acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
+    auto& d = *this->data_;
     d.q = q;
     d.v = q_dot;
-    // Always with M here: it is also the factorization used by constant_mass.
-    system_.evaluate(t, d.q, d.v, d.zero, true);
+    this->system_.evaluate(t, d.q, d.v, d.zero, true);
     ++d.jacobian_evaluations;
-    d.pattern.check(system_, "Cvode");
+    d.pattern.check(this->system_, "Cvode");
     d.factorize_mass(t);
-    d.a = d.mass_solver.solve(-system_.residual());
+    d.a = d.mass_solver.solve(-this->system_.residual());
     if (!d.a.allFinite())
       throw NumericalError("Cvode: the initial acceleration at t = " + std::to_string(t) + " s is not finite");
-    t_ = t;
-    q_ = q;
-    q_dot_ = q_dot;
-    q_ddot_ = d.a;
-    double* y = N_VGetArrayPointer(y_.get());
-    Eigen::Map<Eigen::VectorXd>(y, n_) = q;
-    Eigen::Map<Eigen::VectorXd>(y + n_, n_) = q_dot;
+    return d.a;
   }
 
-  void create(double t0, const Eigen::VectorXd& q0, const Eigen::VectorXd& q_dot0) {
-    using detail::cvode_check;
-    using detail::sundials_check_pointer;
-    auto& d = *data_;
-    SUNContext context = nullptr;
-    cvode_check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
-    context_.reset(context);
-    const sunindextype size = static_cast<sunindextype>(2 * n_);
-    y_.reset(sundials_check_pointer(N_VNew_Serial(size, context), "CVODE", "N_VNew_Serial"));
-    dky_.reset(sundials_check_pointer(N_VNew_Serial(size, context), "CVODE", "N_VNew_Serial"));
-    atol_vector_ = detail::vector_copy(atol_, context, "CVODE");
-    set_state(t0, q0, q_dot0);
+  /// CVodeReInit at the state set, without the saved Jacobians.
+  void restart(double t) {
+    this->data_->newton->have_jacobians = false;
+    this->check(CVodeReInit(this->memory_.get(), t, this->y_.get()), "CVodeReInit");
+  }
 
-    // The linear solver owns the n x n matrix N that the linear-system function fills.
-    linear_solver_.reset(detail::EliminationSolver::create(detail::NewtonForm::ode, d.pattern, context, "CVODE"));
-    auto& newton = detail::EliminationSolver::of(linear_solver_.get());
-    d.newton = &newton;
-    memory_.reset(sundials_check_pointer(CVodeCreate(CV_BDF, context), "CVODE", "CVodeCreate"));
-    void* mem = memory_.get();
-    cvode_check(CVodeSetErrHandlerFn(mem, detail::cvode_error_handler<S>, data_.get()), "CVodeSetErrHandlerFn");
-    cvode_check(CVodeInit(mem, detail::cvode_rhs<S>, t0, y_.get()), "CVodeInit");
-    cvode_check(CVodeSVtolerances(mem, options_.relative_tolerance, atol_vector_.get()), "CVodeSVtolerances");
-    cvode_check(CVodeSetUserData(mem, data_.get()), "CVodeSetUserData");
-    cvode_check(CVodeSetLinearSolver(mem, linear_solver_.get(), newton.matrix.get()), "CVodeSetLinearSolver");
-    cvode_check(CVodeSetLinSysFn(mem, detail::cvode_linear_system<S>), "CVodeSetLinSysFn");  // after the solver
-    const int kept = detail::kept_steps_limit(options_);
-    cvode_check(CVodeSetLSetupFrequency(mem, kept), "CVodeSetLSetupFrequency");
-    cvode_check(CVodeSetJacEvalFrequency(
-                    mem, options_.jacobian_evaluation_steps > 0 ? options_.jacobian_evaluation_steps : kept),
+  /// After start(): CVODE's memory and its settings.
+  void create(double t0) {
+    const Options& o = this->options_;
+    this->memory_.reset(detail::sundials_check_pointer(CVodeCreate(CV_BDF, this->context_.get()), "CVODE", "CVodeCreate"));
+    void* mem = this->memory_.get();
+    auto* data = this->data_.get();
+    this->check(CVodeSetErrHandlerFn(mem, detail::cvode_error_handler<S>, data), "CVodeSetErrHandlerFn");
+    this->check(CVodeInit(mem, detail::cvode_rhs<S>, t0, this->y_.get()), "CVodeInit");
+    this->check(CVodeSVtolerances(mem, o.relative_tolerance, this->atol_vector_.get()), "CVodeSVtolerances");
+    this->check(CVodeSetUserData(mem, data), "CVodeSetUserData");
+    this->check(CVodeSetLinearSolver(mem, this->linear_solver_.get(), data->newton->matrix.get()),
+                "CVodeSetLinearSolver");
+    this->check(CVodeSetLinSysFn(mem, detail::cvode_linear_system<S>), "CVodeSetLinSysFn");  // after the solver
+    const int kept = detail::kept_steps_limit(o);
+    this->check(CVodeSetLSetupFrequency(mem, kept), "CVodeSetLSetupFrequency");
+    this->check(CVodeSetJacEvalFrequency(mem, o.jacobian_evaluation_steps > 0 ? o.jacobian_evaluation_steps : kept),
                 "CVodeSetJacEvalFrequency");
-    if (options_.delta_gamma_setup > 0.0)
-      cvode_check(CVodeSetDeltaGammaMaxLSetup(mem, options_.delta_gamma_setup), "CVodeSetDeltaGammaMaxLSetup");
-    cvode_check(CVodeSetMaxOrd(mem, options_.max_order), "CVodeSetMaxOrd");
-    if (options_.initial_step > 0.0) cvode_check(CVodeSetInitStep(mem, options_.initial_step), "CVodeSetInitStep");
-    if (options_.max_step > 0.0) cvode_check(CVodeSetMaxStep(mem, options_.max_step), "CVodeSetMaxStep");
-    cvode_check(CVodeSetMinStep(mem, options_.min_step), "CVodeSetMinStep");
-    if (options_.max_nonlinear_iterations > 0)
-      cvode_check(CVodeSetMaxNonlinIters(mem, options_.max_nonlinear_iterations), "CVodeSetMaxNonlinIters");
-    if (options_.max_failures > 0) {
-      cvode_check(CVodeSetMaxErrTestFails(mem, options_.max_failures), "CVodeSetMaxErrTestFails");
-      cvode_check(CVodeSetMaxConvFails(mem, options_.max_failures), "CVodeSetMaxConvFails");
-    }
-    cvode_check(CVodeSetMaxHnilWarns(mem, -1), "CVodeSetMaxHnilWarns");  // no "t + h = t" prints
+    if (o.delta_gamma_setup > 0.0)
+      this->check(CVodeSetDeltaGammaMaxLSetup(mem, o.delta_gamma_setup), "CVodeSetDeltaGammaMaxLSetup");
+    this->set_common_controls();
+    this->check(CVodeSetMaxHnilWarns(mem, -1), "CVodeSetMaxHnilWarns");  // no "t + h = t" prints
   }
-
-  void update_statistics() {
-    statistics_ = detail::collect_statistics(memory_.get(), counters, base_, data_->residual_evaluations,
-                                             data_->jacobian_evaluations);
-  }
-
-  void release() {  // CVODE first, the context last
-    memory_.reset();
-    linear_solver_.reset();  // with N and its KLU
-    atol_vector_.reset();
-    dky_.reset();
-    y_.reset();
-    context_.reset();
-  }
-
-  S& system_;
-  Options options_;
-  Eigen::Index n_ = 0;
-  std::unique_ptr<detail::CvodeData<S>> data_;
-  Eigen::VectorXd atol_;
-  detail::SunContextPtr context_;
-  detail::SunVectorPtr y_, dky_, atol_vector_;
-  detail::SunLinearSolverPtr linear_solver_;
-  std::unique_ptr<void, MemoryFree> memory_;
-  double t_ = 0.0;
-  Eigen::VectorXd q_, q_dot_, q_ddot_;
-  IntegratorStatistics statistics_, base_;
 };
 
 } // namespace fetire::integrate

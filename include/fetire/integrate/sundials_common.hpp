@@ -5,20 +5,18 @@
 /// accuracy weight for rotational DOFs (33.3.4), checks of the system's fixed sparse pattern,
 /// the forced-setup Newton wrapper ("keep decomposition", 33.3.8), the linear solver both use
 /// (EliminationSolver: the 2n x 2n Newton system eliminated to the n x n
-/// N = M + gamma dF/dq_dot + gamma^2 dF/dq, factorized by KLU) and the pieces of their class
-/// shells (first evaluation, statistics, the cause of a failed step). Theory and citations:
-/// docs/theory/integrators-sundials.md.
+/// N = M + gamma dF/dq_dot + gamma^2 dF/dq, factorized by KLU) and the callbacks' data. The
+/// class both integrators derive from is in integrate/sundials_shell.hpp. Theory and
+/// citations: docs/theory/integrators-sundials.md.
 ///
 /// Links SUNDIALS::nvecserial_shared, SUNDIALS::sunmatrixsparse_shared and
 /// SUNDIALS::sunlinsolklu_shared (all in fetire::fetire).
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <type_traits>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,7 +33,6 @@
 #include "fetire/core/error.hpp"
 #include "fetire/core/klu_solver.hpp"
 #include "fetire/core/sundials_callback.hpp"
-#include "fetire/integrate/integrator.hpp"
 #include "fetire/integrate/second_order_system.hpp"
 
 namespace fetire::integrate {
@@ -174,15 +171,6 @@ Eigen::VectorXd absolute_tolerance_vector(const S& system, const SundialsOptions
   return atol;
 }
 
-/// Checks a state handed to an integrator: sizes n and finite values.
-inline void check_state(const std::string& who, Eigen::Index n, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot,
-                        double t) {
-  require_argument(std::isfinite(t), who + ": initial time", t, "finite");
-  require_argument(q.size() == n, who + ": size of q", q.size(), "system.size() = " + std::to_string(n));
-  require_argument(q_dot.size() == n, who + ": size of q_dot", q_dot.size(), "system.size() = " + std::to_string(n));
-  require_argument(q.allFinite() && q_dot.allFinite(), who + ": q, q_dot", "non-finite entries", "finite values");
-}
-
 /// The fixed sparse pattern of a system: the pattern of its first mass(), which jacobian_q()
 /// and jacobian_qdot() must share on every evaluation (integrate/second_order_system.hpp).
 struct FixedPattern {
@@ -284,90 +272,6 @@ struct ForcedSetupNewton {
     return s;
   }
 };
-
-/// Joins the parts of an error message with "; " (empty parts are skipped).
-inline void append_message(std::string& text, const std::string& part) {
-  if (part.empty()) return;
-  if (!text.empty()) text += "; ";
-  text += part;
-}
-
-/// A flag name that SUNDIALS returns in malloc'd memory (IDAGetReturnFlagName,
-/// CVodeGetReturnFlagName), as a string; frees it.
-inline std::string take_flag_name(char* name, const char* solver, long flag) {
-  std::string text = name ? name : std::string(solver) + " flag " + std::to_string(flag);
-  std::free(name);
-  return text;
-}
-
-/// The cause of a step that IDA or CVODE gave up on, for IntegrationError: the flag name, the
-/// linear solver's flag after a setup or solve failure, the text of the solver's error
-/// handler and the last evaluation failure a callback kept.
-inline std::string step_failure_cause(std::string flag_name, bool linear_solver_failed, long linear_flag,
-                                      const fetire::detail::CallbackFailures& failures) {
-  std::string cause = std::move(flag_name);
-  if (linear_solver_failed) cause += " (" + linear_solver_flag_name(linear_flag) + ")";
-  append_message(cause, failures.solver_message);
-  if (!failures.recoverable.empty()) append_message(cause, "last evaluation failure: " + failures.recoverable);
-  return cause;
-}
-
-/// The counter functions of one SUNDIALS integrator (IDAGetNumSteps, CVodeGetNumSteps, ...).
-struct SundialsCounters {
-  int (*steps)(void*, long*);
-  int (*error_test_failures)(void*, long*);
-  int (*convergence_failures)(void*, long*);
-  int (*setups)(void*, long*);  ///< linear-solver setups: factorizations of N
-  int (*newton_iterations)(void*, long*);
-  int (*last_step)(void*, sunrealtype*);
-};
-
-/// One counter of a SUNDIALS integrator's memory (0 if the call fails).
-inline long sundials_counter(void* memory, int (*get)(void*, long*)) {
-  long value = 0;
-  get(memory, &value);
-  return value;
-}
-
-/// The statistics of Ida or Cvode: `base` (the totals before the last reset, when SUNDIALS'
-/// counters restarted) plus SUNDIALS' counters, and the integrator's own evaluation counts.
-inline IntegratorStatistics collect_statistics(void* memory, const SundialsCounters& c,
-                                               const IntegratorStatistics& base, long long residual_evaluations,
-                                               long long jacobian_evaluations) {
-  IntegratorStatistics s = base;
-  s.steps += sundials_counter(memory, c.steps);
-  s.failed_steps += sundials_counter(memory, c.error_test_failures) + sundials_counter(memory, c.convergence_failures);
-  s.factorizations += sundials_counter(memory, c.setups);
-  s.newton_iterations += sundials_counter(memory, c.newton_iterations);
-  s.residual_evaluations = residual_evaluations;
-  s.jacobian_evaluations = jacobian_evaluations;
-  sunrealtype h = 0.0;
-  if (c.last_step(memory, &h) == 0) s.last_step = h;  // IDA_SUCCESS == CV_SUCCESS == 0
-  return s;
-}
-
-/// A serial N_Vector holding a copy of `values` (e.g. the absolute tolerances).
-inline SunVectorPtr vector_copy(const Eigen::VectorXd& values, SUNContext context, const char* solver) {
-  SunVectorPtr v(sundials_check_pointer(N_VNew_Serial(values.size(), context), solver, "N_VNew_Serial"));
-  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(v.get()), values.size()) = values;
-  return v;
-}
-
-/// The start of Ida and Cvode: checks the size and the state, evaluates the system once with
-/// Jacobians at (t0, q0, q_dot0, q_ddot = 0) (its pattern is known only after an evaluation)
-/// and returns that pattern, checked to be shared by M, dF/dq and dF/dq_dot.
-/// \throws ArgumentError for a bad size, state or pattern
-template <SecondOrderSystem S>
-FixedPattern first_evaluation(S& system, const std::string& who, double t0, const Eigen::VectorXd& q0,
-                              const Eigen::VectorXd& q_dot0) {
-  const Eigen::Index n = static_cast<Eigen::Index>(system.size());
-  require_argument(n > 0, who + ": system.size()", n, "> 0");
-  check_state(who, n, q0, q_dot0, t0);
-  system.evaluate(t0, q0, q_dot0, Eigen::VectorXd::Zero(n), true);
-  FixedPattern pattern = FixedPattern::of(system.mass());
-  pattern.check(system, who);
-  return pattern;
-}
 
 /// Which first-order Newton system EliminationSolver solves. Both reduce to the same n x n
 ///     N = M + gamma C + gamma^2 K,   K = dF/dq, C = dF/dq_dot, M = dF/dq_ddot,
