@@ -1,18 +1,15 @@
-// Tests of integrate/ida.hpp: SUNDIALS IDA on the first-order residual form, against
-// analytic solutions (spring chain in its first mode, undamped and damped, and from a random
-// displacement), the pendulum's exact period, Cvode and generalized-alpha, a dense solve of
-// the full Newton system (the elimination of the linear solver), and the controls (keep
-// decomposition, rotational weight, failures). One benchmark, tagged [.bench] (not run by
-// default): `test_integrate "[.bench]"`.
+// Tests of integrate/ida.hpp: SUNDIALS IDA on the first-order residual form against Cvode,
+// generalized-alpha and the exact modal solution (a damped chain from a random displacement,
+// the pendulum), and a dense solve of the full Newton system (the elimination of the linear
+// solver). The checks Ida shares with Cvode (analytic solutions, the controls, failures, reset)
+// are in test_sundials_shell.cpp. One benchmark, tagged [.bench] (not run by default):
+// `test_integrate "[.bench]"`.
 #include "fetire/integrate/ida.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <limits>
 #include <random>
-#include <stdexcept>
-#include <string>
 
 #include <Eigen/Dense>
 
@@ -20,6 +17,7 @@
 
 #include "fetire/integrate/cvode.hpp"
 #include "fetire/integrate/generalized_alpha.hpp"
+#include "sundials_fixtures.hpp"
 #include "systems.hpp"
 
 namespace {
@@ -27,189 +25,15 @@ namespace {
 using fetire::integrate::Cvode;
 using fetire::integrate::GeneralizedAlpha;
 using fetire::integrate::Ida;
-using fetire::test::FailingChain;
-using fetire::test::measured_period;
-using fetire::test::mode_one_error;
 using fetire::test::Pendulum;
+using fetire::test::random_vector;
 using fetire::test::RandomSystem;
+using fetire::test::solve_accuracy;
 using fetire::test::SpringChain;
-
-static_assert(fetire::integrate::Integrator<Ida<SpringChain>>);
-static_assert(fetire::integrate::Integrator<Ida<Pendulum>>);
 
 constexpr auto tolerances = fetire::test::tolerances<fetire::integrate::IdaOptions>;
 
-/// Uniform random entries in [-1, 1].
-Eigen::VectorXd random_vector(std::mt19937& random, Eigen::Index size) {
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  Eigen::VectorXd v(size);
-  for (auto& x : v) x = uniform(random);
-  return v;
-}
-
-/// The forward error a backward-stable solve of J x = b may have: 100 eps cond_2(J).
-double solve_accuracy(const Eigen::MatrixXd& J) {
-  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues();
-  return 100.0 * std::numeric_limits<double>::epsilon() * sigma[0] / sigma[sigma.size() - 1];
-}
-
 } // namespace
-
-TEST_CASE("Ida reproduces the undamped first mode of a spring chain, more closely at a tighter tolerance",
-          "[integrate][fast]") {
-  SpringChain chain(5, 1.0, 100.0);
-  const double t_end = 3.0 * 2.0 * M_PI / chain.natural_frequency(1);  // three periods
-  long long steps_loose = 0, steps_tight = 0;
-  const double loose = mode_one_error<Ida>(chain, tolerances(1e-5), t_end, &steps_loose);
-  const double tight = mode_one_error<Ida>(chain, tolerances(1e-8), t_end, &steps_tight);
-  INFO("max error: " << loose << " at tol 1e-5 (" << steps_loose << " steps), " << tight << " at tol 1e-8 ("
-                     << steps_tight << " steps)");
-  CHECK(loose < 100.0 * 1e-5);
-  CHECK(tight < 100.0 * 1e-8);
-  CHECK(tight < 0.05 * loose);
-  CHECK(chain.accepted_steps == steps_loose + steps_tight);  // accept_step once per accepted step
-}
-
-TEST_CASE("Ida reproduces the damped first mode (damping ratio beta omega_1 / 2)", "[integrate][fast]") {
-  SpringChain probe(5, 1.0, 100.0);
-  const double beta = 2.0 * 0.05 / probe.natural_frequency(1);  // zeta_1 = 0.05
-  SpringChain chain(5, 1.0, 100.0, beta);
-  const double t_end = 3.0 * 2.0 * M_PI / chain.natural_frequency(1);
-  const double loose = mode_one_error<Ida>(chain, tolerances(1e-5), t_end);
-  const double tight = mode_one_error<Ida>(chain, tolerances(1e-8), t_end);
-  INFO("max error: " << loose << " at tol 1e-5, " << tight << " at tol 1e-8");
-  CHECK(loose < 100.0 * 1e-5);
-  CHECK(tight < 100.0 * 1e-8);
-  CHECK(tight < 0.05 * loose);
-}
-
-TEST_CASE("Ida gives the pendulum's period at 1 rad amplitude within 1e-4", "[integrate][fast]") {
-  Pendulum pendulum(2.0, 1.5, 9.81);
-  auto options = tolerances(1e-8);
-  Ida<Pendulum> ida(pendulum, options, 0.0, Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Zero(1));
-  const double exact = pendulum.period(1.0);
-  const double period = measured_period(ida, 4.2 * exact);
-  INFO("period " << period << " s, exact " << exact << " s, steps " << ida.statistics().steps);
-  CHECK(std::abs(period / exact - 1.0) < 1e-4);
-  // The energy is a check of the whole trajectory, not only of the crossings.
-  CHECK(std::abs(pendulum.energy(ida.q(), ida.q_dot()) / pendulum.energy(Eigen::VectorXd::Constant(1, 1.0),
-                                                                       Eigen::VectorXd::Zero(1)) - 1.0) < 1e-4);
-}
-
-TEST_CASE("Ida: keeping the decomposition reduces the number of factorizations", "[integrate][fast]") {
-  SpringChain chain(20, 1.0, 100.0);
-  const double t_end = 2.0 * 2.0 * M_PI / chain.natural_frequency(1);
-  auto run = [&](bool keep, int keep_steps) {
-    auto options = tolerances(1e-6);
-    options.keep_decomposition = keep;
-    options.keep_decomposition_steps = keep_steps;
-    Ida<SpringChain> ida(chain, options, 0.0, chain.mode(1), Eigen::VectorXd::Zero(chain.size()));
-    while (ida.time() < t_end) ida.step(t_end);
-    return ida.statistics();
-  };
-  const auto every_step = run(false, 20);
-  const auto kept_20 = run(true, 20);
-  const auto kept_100 = run(true, 100);
-  INFO("factorizations / steps: every step " << every_step.factorizations << " / " << every_step.steps
-       << ", keep 20: " << kept_20.factorizations << " / " << kept_20.steps << ", keep 100: "
-       << kept_100.factorizations << " / " << kept_100.steps);
-  CHECK(every_step.factorizations >= every_step.steps);
-  // A linear system with a fresh, exact Newton matrix at every step: Newton converges at once
-  // (one correction and one iteration that confirms it), so the linear algebra is right.
-  INFO("Newton iterations / steps with a fresh matrix: " << every_step.newton_iterations << " / " << every_step.steps
-       << ", failed attempts " << every_step.failed_steps);
-  CHECK(every_step.newton_iterations <= 2 * every_step.steps + 10);
-  CHECK(kept_20.factorizations < every_step.factorizations / 3);
-  CHECK(kept_100.factorizations <= kept_20.factorizations);
-  // The limit is respected: no factorization serves more than keep_decomposition_steps steps.
-  CHECK(kept_20.factorizations * 20 >= kept_20.steps);
-  CHECK(kept_20.jacobian_evaluations < every_step.jacobian_evaluations);
-}
-
-TEST_CASE("Ida: the rotational weight divides the angles' absolute tolerances and relaxes their accuracy",
-          "[integrate][fast]") {
-  Pendulum pendulum(1.0, 1.0, 9.81);
-  fetire::integrate::IdaOptions options;
-  options.relative_tolerance = 1e-10;  // absolute tolerances dominate
-  options.absolute_tolerance = 1e-7;
-  options.rate_absolute_tolerance = 1e-6;
-  const double amplitude = 0.5;
-  auto run = [&](double weight, Eigen::VectorXd* atol) {
-    options.rotational_accuracy_weight = weight;
-    Ida<Pendulum> ida(pendulum, options, 0.0, Eigen::VectorXd::Constant(1, amplitude), Eigen::VectorXd::Zero(1));
-    if (atol) *atol = ida.absolute_tolerances();
-    const double exact = pendulum.period(amplitude);
-    return std::pair{std::abs(measured_period(ida, 3.2 * exact) / exact - 1.0), ida.statistics().steps};
-  };
-  Eigen::VectorXd atol_1, atol_01;
-  const auto [error_1, steps_1] = run(1.0, &atol_1);
-  const auto [error_01, steps_01] = run(0.01, &atol_01);
-  INFO("period error / steps: weight 1: " << error_1 << " / " << steps_1 << ", weight 0.01: " << error_01 << " / "
-                                          << steps_01);
-  CHECK(atol_1[0] == Approx(1e-7));
-  CHECK(atol_1[1] == Approx(1e-6));
-  CHECK(atol_01[0] == Approx(1e-5));
-  CHECK(atol_01[1] == Approx(1e-4));
-  CHECK(steps_01 < steps_1);
-  CHECK(error_01 > error_1);
-
-  SpringChain chain(3, 1.0, 1.0);  // no angles: the weight changes nothing
-  fetire::integrate::IdaOptions weighted;
-  weighted.rotational_accuracy_weight = 0.1;
-  Ida<SpringChain> ida(chain, weighted, 0.0, chain.mode(1), Eigen::VectorXd::Zero(3));
-  CHECK(ida.absolute_tolerances().head(3).isConstant(weighted.absolute_tolerance));
-  CHECK(ida.absolute_tolerances().tail(3).isConstant(weighted.rate_absolute_tolerance));
-
-  weighted.rotational_accuracy_weight = 0.001;
-  CHECK_THROWS_AS(Ida<SpringChain>(chain, weighted, 0.0, chain.mode(1), Eigen::VectorXd::Zero(3)),
-                  fetire::ArgumentError);
-}
-
-TEST_CASE("Ida: a system that cannot be evaluated from t = 0.3 s on stops with IntegrationError at that time",
-          "[integrate][fast]") {
-  FailingChain chain(0.3, false);
-  Ida<FailingChain> ida(chain, {}, 0.0, chain.mode(1), Eigen::VectorXd::Zero(chain.size()));
-  bool thrown = false;
-  try {
-    while (ida.time() < 1.0) ida.step(1.0);
-  } catch (const fetire::integrate::IntegrationError& error) {
-    thrown = true;
-    INFO(error.what());
-    CHECK(error.time() <= 0.3);
-    CHECK(error.time() > 0.3 - 1e-3);
-    CHECK(ida.time() == error.time());  // the state stays at the last accepted step
-    CHECK(std::string(error.what()).find("IDA_") != std::string::npos);
-    CHECK(std::string(error.what()).find("element frame did not converge") != std::string::npos);
-  }
-  CHECK(thrown);
-}
-
-TEST_CASE("Ida: a foreign exception of the system is carried out of IDA unchanged", "[integrate][fast]") {
-  FailingChain chain(0.2, true);
-  Ida<FailingChain> ida(chain, {}, 0.0, chain.mode(1), Eigen::VectorXd::Zero(chain.size()));
-  CHECK_THROWS_AS([&] { while (ida.time() < 1.0) ida.step(1.0); }(), std::logic_error);
-  CHECK(ida.time() <= 0.2);
-}
-
-TEST_CASE("Ida: step stops at t_stop, reset restarts and keeps the statistics", "[integrate][fast]") {
-  SpringChain chain(4, 1.0, 100.0);
-  Ida<SpringChain> ida(chain, tolerances(1e-8), 0.0, chain.mode(1), Eigen::VectorXd::Zero(4));
-  while (ida.time() < 0.25) ida.step(0.25);
-  CHECK(ida.time() == 0.25);
-  const double omega = chain.natural_frequency(1);
-  CHECK((ida.q() - std::cos(omega * 0.25) * chain.mode(1)).lpNorm<Eigen::Infinity>() < 1e-6);
-  // q_ddot is consistent: M q_ddot + K q = 0 for the chain.
-  chain.evaluate(0.25, ida.q(), ida.q_dot(), ida.q_ddot(), false);
-  CHECK(chain.residual().lpNorm<Eigen::Infinity>() < 1e-4 * 100.0);
-  CHECK_THROWS_AS(ida.step(0.25), fetire::ArgumentError);
-
-  const long long steps = ida.statistics().steps;
-  ida.reset(1.0, chain.mode(1), Eigen::VectorXd::Zero(4));
-  CHECK(ida.time() == 1.0);
-  while (ida.time() < 1.25) ida.step(1.25);
-  CHECK(ida.statistics().steps > steps);
-  CHECK((ida.q() - std::cos(omega * 0.25) * chain.mode(1)).lpNorm<Eigen::Infinity>() < 1e-6);
-}
 
 TEST_CASE("Ida's linear solver gives the dense solution of the full 2n x 2n Newton system dG/dy + cj dG/dy_dot",
           "[integrate][fast]") {
@@ -218,21 +42,12 @@ TEST_CASE("Ida's linear solver gives the dense solution of the full 2n x 2n Newt
   RandomSystem system(n, 2024);
   std::mt19937 random(7);
   const Eigen::VectorXd q0 = random_vector(random, n), v0 = random_vector(random, n);
-  const auto pattern = detail::first_evaluation(system, "test", 0.0, q0, v0);
-  SUNContext context_handle = nullptr;
-  REQUIRE(SUNContext_Create(nullptr, &context_handle) == 0);
-  detail::SunContextPtr context(context_handle);
-  detail::SunLinearSolverPtr solver(
-      detail::EliminationSolver::create(detail::NewtonForm::residual, pattern, context.get(), "IDA"));
-  detail::IdaData<RandomSystem> data(system, pattern);
-  data.newton = &detail::EliminationSolver::of(solver.get());
-  SUNMatrix A = data.newton->matrix.get();
-  REQUIRE(SUNLinSolInitialize(solver.get()) == SUNLS_SUCCESS);
-  auto vector = [&] { return detail::SunVectorPtr(N_VNew_Serial(2 * n, context.get())); };
-  const detail::SunVectorPtr y = vector(), yp = vector(), x = vector(), b = vector();
-  auto values = [&](const detail::SunVectorPtr& v) {
-    return Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(v.get()), 2 * n);
-  };
+  fetire::test::EliminationBench bench(detail::NewtonForm::residual, system, q0, v0);
+  detail::IdaData<RandomSystem> data(system, bench.pattern);
+  data.newton = &bench.newton();
+  SUNMatrix A = bench.matrix();
+  auto values = [&](const detail::SunVectorPtr& v) { return bench.values(v); };
+  const auto &y = bench.y, &yp = bench.y_dot, &x = bench.x, &b = bench.b;
 
   // IDA's Jacobian call at a random state (y, y_dot) and cj; returns the dense Newton matrix
   // [[cj I, -I], [K, C + cj M]] there, K = dF/dq depending on q.
@@ -249,12 +64,12 @@ TEST_CASE("Ida's linear solver gives the dense solution of the full 2n x 2n Newt
     return J;
   };
   auto solve = [&](N_Vector into) {
-    REQUIRE(SUNLinSolSolve(solver.get(), A, into, b.get(), 0.0) == SUNLS_SUCCESS);
+    REQUIRE(SUNLinSolSolve(bench.solver.get(), A, into, b.get(), 0.0) == SUNLS_SUCCESS);
     return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(into), 2 * n));
   };
 
   const Eigen::MatrixXd J1 = jacobian_call(40.0);  // cj = alpha_0 / h: a step of some 25 ms
-  REQUIRE(SUNLinSolSetup(solver.get(), A) == SUNLS_SUCCESS);
+  REQUIRE(SUNLinSolSetup(bench.solver.get(), A) == SUNLS_SUCCESS);
   values(b) = random_vector(random, 2 * n);
   const Eigen::VectorXd b1 = values(b);
   const Eigen::VectorXd exact1 = J1.partialPivLu().solve(b1);
@@ -268,7 +83,7 @@ TEST_CASE("Ida's linear solver gives the dense solution of the full 2n x 2n Newt
   const Eigen::MatrixXd J2 = jacobian_call(3000.0);
   CHECK((solve(x.get()) - x1).norm() <= solve_accuracy(J1) * exact1.norm());
   // After the setup it inverts the new one; x may be b itself.
-  REQUIRE(SUNLinSolSetup(solver.get(), A) == SUNLS_SUCCESS);
+  REQUIRE(SUNLinSolSetup(bench.solver.get(), A) == SUNLS_SUCCESS);
   const Eigen::VectorXd exact2 = J2.partialPivLu().solve(b1);
   INFO("relative error at cj = 3000: " << (solve(x.get()) - exact2).norm() / exact2.norm() << ", allowed "
                                        << solve_accuracy(J2));
