@@ -233,7 +233,7 @@ TEST_CASE("rig slip program: levels, windows and the control's smooth steps", "[
   CHECK(levels[2] == 2.5);
   CHECK(program.end_time() == Approx(0.2 + 3 * 0.4));
   CHECK(program.window(1).first == Approx(0.2 + 0.8 - 0.1));
-  const tire::TimeFunction control = program.control(2.0);
+  const tire::TimeFunction control = fetire::rig::slip_control(program, 2.0);
   CHECK(control(0.1).value == 0.0);
   CHECK(control(0.25).value == Approx(2.0 * 0.5));           // half-way through the first transition
   CHECK(control(0.5).value == Approx(2.0 * 1.0));            // first hold
@@ -313,7 +313,7 @@ TEST_CASE("rig longitudinal slip program: the prescribed spin rate is v0 / (r_e0
   const rig::SlipProgram program{6.0, 2.0, 0.05, 0.1, 0.05, 0.1};
   const double speed = 4.0, radius = 0.31, angle0 = 0.2;
   const tire::TimeFunction spin = rig::spin_for_slip(program, speed, radius, angle0);
-  const tire::TimeFunction slip = program.control(0.01);
+  const tire::TimeFunction slip = fetire::rig::slip_control(program, 0.01);
   CHECK(spin(0.0).value == angle0);
   CHECK(spin(0.05).rate == Approx(speed / radius));
   // Trapezoidal integral of the rate on a fine grid against the angle, and rates against

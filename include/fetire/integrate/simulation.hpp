@@ -21,6 +21,7 @@
 
 #include "fetire/core/error.hpp"
 #include "fetire/integrate/integrator.hpp"
+#include "fetire/integrate/run_result.hpp"
 #include "fetire/integrate/second_order_system.hpp"
 
 namespace fetire::integrate {
@@ -33,36 +34,6 @@ struct State {
   /// Named blocks of history state that the system keeps outside q (e.g. bristle stick
   /// anchors); filled and applied by the caller, the integrator does not see them.
   std::map<std::string, Eigen::VectorXd> history;
-};
-
-/// Why a run stopped.
-enum class StopReason {
-  end_time,           ///< reached t_end
-  stop_event,         ///< the stop event returned true
-  max_steps,          ///< the step limit of set_max_steps was reached
-  integration_error,  ///< the integrator threw (IntegrationError or another NumericalError)
-};
-
-/// A short name for reports.
-inline const char* to_string(StopReason reason) {
-  switch (reason) {
-  case StopReason::end_time: return "end time";
-  case StopReason::stop_event: return "stop event";
-  case StopReason::max_steps: return "step limit";
-  case StopReason::integration_error: return "integration error";
-  }
-  return "unknown";
-}
-
-/// The outcome of Simulation::run_to.
-struct RunResult {
-  bool completed = false;                       ///< true when t_end was reached
-  StopReason stop_reason = StopReason::end_time;
-  double time = 0.0;                            ///< time of the last accepted step, s
-  std::string message;                          ///< the stop event's reason, or the error's what()
-  double failed_step = 0.0;                     ///< integration_error: the step size that failed, s
-  long long steps = 0;                          ///< accepted steps of this run
-  std::exception_ptr error;                     ///< integration_error: the exception, for std::rethrow_exception
 };
 
 /// The driver (see the file comment).

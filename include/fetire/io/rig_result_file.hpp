@@ -31,7 +31,8 @@
 
 #include "fetire/core/error.hpp"
 #include "fetire/io/json_reader.hpp"
-#include "fetire/rig/series.hpp"
+#include "fetire/rig/options.hpp"
+#include "fetire/rig/results.hpp"
 
 namespace fetire::io {
 

@@ -15,29 +15,14 @@
 #include "fetire/integrate/simulation.hpp"
 #include "fetire/rig/free_rolling.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/options.hpp"
+#include "fetire/rig/results.hpp"
 #include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
 #include "fetire/tire/tire_system.hpp"
 
 namespace fetire::rig {
-
-struct DriveForwardOptions {
-  double traction_torque = 50.0;      ///< N m about +y (drives forward)
-  double longitudinal_damping = 500;  ///< d_x, N s/m (> 0)
-  double duration = 0.4;              ///< s
-  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
-};
-
-struct DriveForwardResult {
-  double load = 0.0;               ///< N
-  std::vector<double> time;        ///< s, every accepted step
-  std::vector<double> speed;       ///< hub speed along x, m/s
-  std::vector<double> spin_rate;   ///< omega, rad/s
-  std::vector<double> longitudinal_force;  ///< Fx, road on tire, N
-  integrate::RunResult run;
-  integrate::IntegratorStatistics statistics;
-};
 
 /// Drives the wheel from the load equilibrium `at` (see the file comment). A failed or
 /// interrupted run keeps its history.

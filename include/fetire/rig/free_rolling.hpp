@@ -15,6 +15,8 @@
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/integrate/simulation.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/options.hpp"
+#include "fetire/rig/results.hpp"
 #include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
@@ -22,35 +24,6 @@
 #include "fetire/tire/tire_system.hpp"
 
 namespace fetire::rig {
-
-/// The rig's integrator for rolling tests: generalized-alpha, rho_inf 0.8, fixed step 5e-4 s,
-/// the factorisation kept up to 10 steps (docs/benchmarks.md, "Tire on the road": the step
-/// against 2e-4 s changes the rolling radius by 0.3 mm in 322 at 10 m/s), the kept matrix's
-/// iteration accelerated (Anderson, depth 4) and renewed only when it contracts slower than
-/// 0.6: half the factorisations of the plain iteration on the rolling tire, the same results
-/// to 0.3 % in Fx and 1e-5 in the spin rate. The local correction of the kept matrix
-/// (local_correction_threshold) is off: it makes free rolling 1.3-1.5 times faster (0.01: half
-/// the factorisations, a quarter to a half fewer iterations), but the whole rig series on the
-/// 12 x 60 mesh took 173 s with it against 145 s without (docs/benchmarks.md, "local
-/// correction"); `fetire rig --local-correction 0.01` turns it on. Up to 8 Newton matrices are
-/// kept by the wheel's phase and reused turned by whole sections (symmetry_cache_size): on
-/// the rolling tire they serve the whole revolution, with 8 factorisations in 400 steps and
-/// 2.5 iterations per step on the benchmark (docs/benchmarks.md, "Newton matrices by symmetry
-/// phase"); `fetire rig --symmetry-cache 0` turns it off. The weight of the node angles stays
-/// the library's 1 here; rolling_integrator(tire) takes the tire file's (1.7 iterations per
-/// step on the benchmark at the bundled tire's 0.1).
-inline integrate::GeneralizedAlphaOptions rolling_integrator() {
-  integrate::GeneralizedAlphaOptions alpha;
-  alpha.rho_infinity = 0.8;
-  alpha.step = 5e-4;
-  alpha.keep_decomposition_steps = 10;
-  alpha.anderson_depth = 4;
-  alpha.refactor_convergence_rate = 0.6;
-  // Newton matrices kept by the wheel's phase and reused turned by whole sections: on the
-  // rolling tire a few serve the whole revolution (docs/theory/integrators.md).
-  alpha.symmetry_cache_size = 8;
-  return alpha;
-}
 
 /// rolling_integrator() with the tire's accuracy weight for rotational DOFs (its fe_options,
 /// 33.3.4): the weight of the node angles in the Newton and error norms. The manual sets it on
@@ -63,32 +36,6 @@ inline integrate::GeneralizedAlphaOptions rolling_integrator(const TireDescripti
   alpha.rotational_accuracy_weight = tire.fe_options.rotational_accuracy_weight;
   return alpha;
 }
-
-/// Settings of the free-rolling test.
-struct FreeRollingOptions {
-  double speed = 4.0;              ///< v0, the Ground's speed, m/s (the manual's example, 33.3.13.6)
-  double duration = 0.25;          ///< simulated time, s
-  double averaging_window = 0.1;   ///< T_a: the means are taken over the run's last T_a, s
-  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
-};
-
-/// Results of the free-rolling test (means over the averaging window; SI units).
-struct FreeRollingResult {
-  double load = 0.0;                ///< N
-  double speed = 0.0;               ///< v0, m/s
-  double spin_rate = 0.0;           ///< omega_0, rad/s
-  double effective_radius = 0.0;    ///< r_e0 = v0 / omega_0, m
-  double centre_height = 0.0;       ///< wheel centre above the road, m
-  double longitudinal_force = 0.0;  ///< Fx, road on tire, N (the rolling resistance, negative)
-  double lateral_force = 0.0;       ///< Fy, road on tire, N (at zero yaw and camber: ply steer and conicity)
-  double aligning_moment = 0.0;     ///< Mz about the vertical through the wheel centre, N m
-  double normal_force = 0.0;        ///< sum N, N
-  double contact_patch_length = 0.0;  ///< m
-  std::vector<double> time;         ///< s, every accepted step
-  std::vector<double> spin_history; ///< omega at each accepted step, rad/s
-  integrate::RunResult run;
-  integrate::IntegratorStatistics statistics;
-};
 
 /// Runs the free-rolling test from the loaded state `at` (rig.contact_model(true), the
 /// fixed road of the rig moving at -speed along x).

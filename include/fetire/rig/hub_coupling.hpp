@@ -34,34 +34,14 @@
 #include "fetire/core/dual.hpp"
 #include "fetire/core/error.hpp"
 #include "fetire/core/rotation.hpp"
+#include "fetire/rig/options.hpp"
 #include "fetire/tire/rim_body.hpp"
 #include "fetire/tire/tire_model.hpp"
 #include "fetire/tire/tire_system.hpp"
 
 namespace fetire::rig {
 
-/// The hub body and the bushing between hub and rim.
-struct HubCoupling {
-  double hub_mass = 1.0;                              ///< m_h, kg (> 0)
-  Vector3 hub_inertia = Vector3::Constant(0.01);      ///< J_h, central principal moments, kg m^2 (> 0)
-  Vector3 translational_stiffness = Vector3::Constant(1e7);  ///< K_t along the hub's x, y, z, N/m
-  Vector3 translational_damping = Vector3::Constant(1e3);    ///< D_t, N s/m
-  Vector3 rotational_stiffness = Vector3::Constant(1e6);     ///< K_r about the hub's x, y, z, N m/rad
-  Vector3 rotational_damping = Vector3::Constant(1e2);       ///< D_r, N m s/rad
-
-  /// \throws ArgumentError naming the bad field
-  void validate() const {
-    require_argument(std::isfinite(hub_mass) && hub_mass > 0.0, "HubCoupling.hub_mass [kg]", hub_mass, "> 0");
-    require_argument(hub_inertia.allFinite() && hub_inertia.minCoeff() > 0.0, "HubCoupling.hub_inertia [kg m^2]",
-                     hub_inertia.minCoeff(), "> 0");
-    for (const auto& [name, v] : {std::pair{"translational_stiffness [N/m]", translational_stiffness},
-                                  std::pair{"rotational_stiffness [N m/rad]", rotational_stiffness}})
-      require_argument(v.allFinite() && v.minCoeff() > 0.0, std::string("HubCoupling.") + name, v.minCoeff(), "> 0");
-    for (const auto& [name, v] : {std::pair{"translational_damping [N s/m]", translational_damping},
-                                  std::pair{"rotational_damping [N m s/rad]", rotational_damping}})
-      require_argument(v.allFinite() && v.minCoeff() >= 0.0, std::string("HubCoupling.") + name, v.minCoeff(), ">= 0");
-  }
-};
+// HubCoupling (the hub body and the bushing between hub and rim) is plain data: rig/options.hpp.
 
 /// The bushing's generalised forces on the rim's and the hub's coordinates (12: rim, then
 /// hub), from the two bodies' coordinates x = (r_w, pi_w, r_h, pi_h) and their rates, in

@@ -21,75 +21,14 @@
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/rig/free_rolling.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/options.hpp"
+#include "fetire/rig/results.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/slip_tests.hpp"
 #include "fetire/rig/standing_turn.hpp"
 #include "fetire/rig/static_tests.hpp"
 
 namespace fetire::rig {
-
-/// The series' settings (the manual's numeric parameters, 33.3.14.2, in SI except the slips).
-struct SeriesOptions {
-  std::vector<double> loads{2000.0, 3000.0, 4000.0};  ///< N, ascending
-  double speed = 4.0;                                 ///< V, m/s, of tests 6-8
-  /// s_x in %: max, step, T_t, T_cx, T_a (the start is set by the series).
-  SlipProgram longitudinal{10.0, 2.0, 0.1, 0.3, 0.1, 0.0};
-  /// alpha in deg: max, step, T_t, T_cy, T_a.
-  SlipProgram lateral{8.0, 1.0, 0.1, 0.3, 0.1, 0.0};
-  double free_rolling_time = 0.25;    ///< s
-  double free_rolling_window = 0.1;   ///< T_a of free rolling, s
-  double settle_time = 0.1;           ///< rolling at zero slip before each slip program, s
-  bool standing_turn = true;          ///< run the standing wheel's turn after the slip tests
-  StandingTurnOptions turn;
-  StaticTestOptions statics;
-  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
-
-  /// \throws ArgumentError naming the bad setting
-  void validate(double tire_weight) const {
-    require_argument(!loads.empty(), "series loads", 0, "at least one load");
-    for (std::size_t i = 0; i < loads.size(); ++i)
-      require_argument(std::isfinite(loads[i]) && loads[i] > tire_weight && (i == 0 || loads[i] > loads[i - 1]),
-                       "series load " + std::to_string(i) + " [N]", loads[i],
-                       "ascending loads above the tire's weight (" + std::to_string(tire_weight) + " N)");
-    require_argument(std::isfinite(speed) && speed > 0.0, "series speed [m/s]", speed, "> 0");
-    longitudinal.validate();
-    require_argument(longitudinal.max < 100.0, "series max s_x [%]", longitudinal.max, "< 100");
-    lateral.validate();
-    require_argument(lateral.max < 90.0, "series max alpha [deg]", lateral.max, "< 90");
-    require_argument(free_rolling_time > 0.0, "series free rolling time [s]", free_rolling_time, "> 0");
-    require_argument(free_rolling_window > 0.0 && free_rolling_window < free_rolling_time,
-                     "series free rolling averaging window [s]", free_rolling_window, "in (0, free rolling time)");
-    require_argument(settle_time >= 0.0, "series settle time [s]", settle_time, ">= 0");
-  }
-};
-
-/// Everything the series measured at one load.
-struct LoadResult {
-  double load = 0.0;                  ///< N
-  StaticResult statics;
-  FreeRollingResult free_rolling;     ///< histories cleared (the means stay)
-  LateralSlipCurve lateral;
-  LongitudinalSlipCurve longitudinal;
-  bool turned = false;                ///< the standing turn ran
-  StandingTurnResult turn;            ///< histories cleared
-  /// k_mz f0 N: the manual's upper estimate of the turn's M_z,max (33.3.14.4), N m.
-  double max_yaw_moment_estimate = 0.0;
-};
-
-/// The series' tests, in order, as the progress observer names them.
-enum class SeriesTest { minimum_load, statics, free_rolling, lateral_slip, longitudinal_slip, standing_turn };
-
-inline const char* series_test_name(SeriesTest test) {
-  switch (test) {
-  case SeriesTest::minimum_load: return "minimum-load equilibrium (R0)";
-  case SeriesTest::statics: return "equilibrium and static stiffnesses";
-  case SeriesTest::free_rolling: return "free rolling (r_e0)";
-  case SeriesTest::lateral_slip: return "Fy, Mz (alpha)";
-  case SeriesTest::longitudinal_slip: return "Fx (s_x)";
-  case SeriesTest::standing_turn: return "standing wheel turn (Mz max)";
-  }
-  return "?";
-}
 
 /// Progress of the series: the load (N; 0 for the minimum-load equilibrium), the test, the
 /// fraction of that test done.
@@ -108,13 +47,6 @@ struct SeriesMonitor {
   std::function<void(double load, SeriesTest test, double t, const VectorX& wheel_coordinates,
                      const contact::ContactData& contact)>
       on_step;
-};
-
-struct SeriesResult {
-  double unloaded_radius = 0.0;       ///< R0, m
-  std::vector<LoadResult> loads;      ///< the finished loads, ascending
-  bool completed = false;             ///< every load finished
-  std::string message;                ///< why the series stopped early (empty when completed)
 };
 
 namespace detail {

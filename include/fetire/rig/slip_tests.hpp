@@ -35,6 +35,8 @@
 #include "fetire/rig/controls.hpp"
 #include "fetire/rig/free_rolling.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/options.hpp"
+#include "fetire/rig/results.hpp"
 #include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
@@ -43,69 +45,25 @@
 
 namespace fetire::rig {
 
-/// The stepwise program of one slip quantity (its unit: % for s_x, degrees for alpha).
-struct SlipProgram {
-  double max = 0.0;               ///< largest level (> 0)
-  double step = 0.0;              ///< level spacing (> 0, <= max)
-  double transition_time = 0.1;   ///< T_t, s
-  double hold_time = 0.3;         ///< T_c, s
-  double averaging_window = 0.1;  ///< T_a, s (<= hold_time)
-  double start = 0.0;             ///< time at which the first transition starts, s
-
-  /// \throws ArgumentError naming the bad field
-  void validate() const {
-    require_argument(std::isfinite(max) && max > 0.0, "slip program max", max, "> 0");
-    require_argument(std::isfinite(step) && step > 0.0 && step <= max * (1.0 + 1e-12), "slip program step", step,
-                     "in (0, max]");
-    require_argument(transition_time > 0.0, "slip program transition time [s]", transition_time, "> 0");
-    require_argument(hold_time > 0.0, "slip program hold time [s]", hold_time, "> 0");
-    require_argument(averaging_window > 0.0 && averaging_window <= hold_time, "slip program averaging window [s]",
-                     averaging_window, "in (0, hold time]");
-    require_argument(start >= 0.0, "slip program start [s]", start, ">= 0");
-  }
-  /// step, 2 step, ... up to max (the last level is max itself if the steps do not land on it).
-  std::vector<double> levels() const {
-    std::vector<double> out;
-    const int count = static_cast<int>(std::floor(max / step + 1e-9));
-    for (int i = 1; i <= count; ++i) out.push_back(i * step);
-    if (out.empty() || out.back() < max * (1.0 - 1e-9)) out.push_back(max);
-    return out;
-  }
-  double period() const { return transition_time + hold_time; }
-  double end_time() const { return start + period() * static_cast<double>(levels().size()); }
-  /// Averaging window [from, to] of level i, s.
-  std::pair<double, double> window(std::size_t i) const {
-    const double hold_end = start + period() * static_cast<double>(i + 1);
-    return {hold_end - averaging_window, hold_end};
-  }
-  /// The program as a time function, its value times `scale` (e.g. degrees to radians).
-  tire::TimeFunction control(double scale) const {
-    validate();
-    const std::vector<double> level = levels();
-    const SlipProgram program = *this;
-    return [program, level, scale](double t) {
-      if (t <= program.start) return tire::PrescribedValue{};
-      const auto i = static_cast<std::size_t>(std::floor((t - program.start) / program.period()));
-      if (i >= level.size()) return tire::PrescribedValue{scale * level.back(), 0.0, 0.0};
-      const double phase = t - program.start - program.period() * static_cast<double>(i);
-      const double from = i == 0 ? 0.0 : level[i - 1];
-      tire::PrescribedValue v = phase < program.transition_time
-                                    ? smooth_step(phase, 0.0, from, program.transition_time, level[i])
-                                    : tire::PrescribedValue{level[i], 0.0, 0.0};
-      v.value *= scale;
-      v.rate *= scale;
-      v.acceleration *= scale;
-      return v;
-    };
-  }
-};
-
-/// Means over one level's averaging window (the road's forces on the tire in ISO-W axes).
-struct SlipLevelMeans {
-  double fx = 0.0, fy = 0.0, mz = 0.0;  ///< N, N, N m
-  double normal_force = 0.0;            ///< N
-  double friction_power = 0.0;          ///< FrPower, W
-};
+/// The slip program as a time function, its value times `scale` (e.g. degrees to radians).
+inline tire::TimeFunction slip_control(const SlipProgram& program, double scale) {
+  program.validate();
+  const std::vector<double> level = program.levels();
+  return [program, level, scale](double t) {
+    if (t <= program.start) return tire::PrescribedValue{};
+    const auto i = static_cast<std::size_t>(std::floor((t - program.start) / program.period()));
+    if (i >= level.size()) return tire::PrescribedValue{scale * level.back(), 0.0, 0.0};
+    const double phase = t - program.start - program.period() * static_cast<double>(i);
+    const double from = i == 0 ? 0.0 : level[i - 1];
+    tire::PrescribedValue v = phase < program.transition_time
+                                  ? smooth_step(phase, 0.0, from, program.transition_time, level[i])
+                                  : tire::PrescribedValue{level[i], 0.0, 0.0};
+    v.value *= scale;
+    v.rate *= scale;
+    v.acceleration *= scale;
+    return v;
+  };
+}
 
 namespace detail {
 
@@ -181,31 +139,6 @@ inline void check_rolling(double speed, double effective_radius, const char* opt
 
 } // namespace detail
 
-/// Settings of the lateral slip test.
-struct LateralSlipOptions {
-  double speed = 4.0;            ///< v0, m/s
-  double effective_radius = 0.0; ///< r_e0 of the free-rolling test at this load, m (> 0)
-  double settle_time = 0.1;      ///< rolling straight before the program starts, s
-  /// The program of alpha in degrees (the manual's example: max 12, step 1, T_t 0.1, T_c 0.3, T_a 0.1).
-  SlipProgram program{12.0, 1.0, 0.1, 0.3, 0.1, 0.0};
-  double direction = 1.0;        ///< +1 or -1: turns the wheel to positive or negative alpha
-  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
-};
-
-/// One point per level: means over its averaging window (SI except alpha).
-struct LateralSlipCurve {
-  double load = 0.0;                    ///< N
-  std::vector<double> alpha_deg;        ///< slip angle, deg (signed by the direction)
-  std::vector<double> lateral_force;    ///< Fy, N
-  std::vector<double> aligning_moment;  ///< Mz, N m
-  std::vector<double> longitudinal_force;  ///< Fx, N
-  std::vector<double> normal_force;     ///< sum N, N
-  std::vector<double> friction_power;   ///< FrPower, W
-  std::vector<double> wear_index;       ///< w_y = FrPower / (N v |alpha| [rad]) (33.3.14.4)
-  integrate::RunResult run;
-  integrate::IntegratorStatistics statistics;
-};
-
 /// Runs the lateral slip test from the load equilibrium `at` (see the file comment). A failed
 /// or interrupted run keeps the points finished so far (result.run says when and why).
 /// \throws ArgumentError for bad options
@@ -223,7 +156,7 @@ LateralSlipCurve lateral_slip_test(RigTire<E>& rig, const LoadedState& at, Later
   const detail::SlipRun run = detail::run_slip_program(
       rig, at, options.speed,
       [spin_rate, spin0](double t) { return tire::PrescribedValue{spin0 + spin_rate * t, spin_rate, 0.0}; },
-      options.program.control(options.direction * std::numbers::pi / 180.0), options.program, options.integrator,
+      slip_control(options.program, options.direction * std::numbers::pi / 180.0), options.program, options.integrator,
       monitor);
 
   LateralSlipCurve curve;
@@ -251,7 +184,7 @@ inline tire::TimeFunction spin_for_slip(const SlipProgram& program, double speed
                                         double angle0) {
   program.validate();
   require_argument(program.max < 100.0, "longitudinal slip program max [%]", program.max, "< 100");
-  const tire::TimeFunction slip = program.control(0.01);
+  const tire::TimeFunction slip = slip_control(program, 0.01);
   const double rolling_rate = speed / effective_radius;
   const auto rate = [slip, rolling_rate](double t) { return rolling_rate / (1.0 - slip(t).value); };
   // 8-point Gauss-Legendre on [a, b].
@@ -291,30 +224,6 @@ inline tire::TimeFunction spin_for_slip(const SlipProgram& program, double speed
     return tire::PrescribedValue{angle, omega, omega_dot};
   };
 }
-
-/// Settings of the longitudinal slip test.
-struct LongitudinalSlipOptions {
-  double speed = 4.0;            ///< v0, m/s
-  double effective_radius = 0.0; ///< r_e0 of the free-rolling test at this load, m (> 0)
-  double settle_time = 0.1;      ///< free rolling (s_x = 0) before the program starts, s
-  /// The program of s_x in % (the manual's example steps by 1 %).
-  SlipProgram program{10.0, 1.0, 0.1, 0.3, 0.1, 0.0};
-  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
-};
-
-/// One point per level: means over its averaging window (SI except s_x).
-struct LongitudinalSlipCurve {
-  double load = 0.0;                    ///< N
-  std::vector<double> slip_percent;     ///< s_x, %
-  std::vector<double> longitudinal_force;  ///< Fx, N
-  std::vector<double> lateral_force;    ///< Fy, N (ply steer and conicity)
-  std::vector<double> aligning_moment;  ///< Mz, N m
-  std::vector<double> normal_force;     ///< sum N, N
-  std::vector<double> friction_power;   ///< FrPower, W
-  std::vector<double> wear_index;       ///< w_x = FrPower / (N v s_x/100) (33.3.14.4)
-  integrate::RunResult run;
-  integrate::IntegratorStatistics statistics;
-};
 
 /// Runs the longitudinal slip test from the load equilibrium `at` (see the file comment). A
 /// failed or interrupted run keeps the points finished so far (result.run says when and why).

@@ -20,30 +20,14 @@
 #include "fetire/rig/controls.hpp"
 #include "fetire/rig/free_rolling.hpp"
 #include "fetire/rig/monitor.hpp"
+#include "fetire/rig/options.hpp"
+#include "fetire/rig/results.hpp"
 #include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"
 #include "fetire/tire/tire_system.hpp"
 
 namespace fetire::rig {
-
-struct StandingTurnOptions {
-  double angle = 6.0 * std::numbers::pi / 180.0;  ///< turn, rad
-  double duration = 0.3;                          ///< time of the turn, s
-  double hold_time = 0.05;                        ///< held at the angle afterwards, s
-  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
-};
-
-struct StandingTurnResult {
-  double load = 0.0;               ///< N
-  double max_yaw_moment = 0.0;     ///< largest |Mz| of the road on the tire, N m
-  double angle_at_max = 0.0;       ///< yaw where it was reached, rad
-  std::vector<double> time;        ///< s, every accepted step
-  std::vector<double> yaw;         ///< rad
-  std::vector<double> yaw_moment;  ///< Mz, road on tire, N m
-  integrate::RunResult run;
-  integrate::IntegratorStatistics statistics;
-};
 
 /// Turns the standing wheel from the load equilibrium `at` (see the file comment). A failed
 /// or interrupted run keeps its history and its maximum so far.

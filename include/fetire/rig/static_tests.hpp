@@ -34,6 +34,8 @@
 #include "fetire/core/error.hpp"
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/integrate/simulation.hpp"
+#include "fetire/rig/options.hpp"
+#include "fetire/rig/results.hpp"
 #include "fetire/rig/rig_system.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/solve/nonlinear_system.hpp"
@@ -59,42 +61,6 @@ struct LoadedState {
   double integration_time = 0.0;   ///< s simulated to rest (by_integration)
   double integration_centre_height = 0.0;  ///< centre height at rest by integration, before the final solve, m
   std::string solve_failure;    ///< why the first static solve failed (solve_or_integration), else empty
-};
-
-/// How a load equilibrium is found.
-enum class EquilibriumMethod {
-  solve,                 ///< the static solve only
-  integration,           ///< integration to rest, then the static solve from there
-  solve_or_integration,  ///< the static solve; integration when it fails (the default)
-};
-
-/// Settings of the static tests.
-struct StaticTestOptions {
-  EquilibriumMethod method = EquilibriumMethod::solve_or_integration;
-  /// Integration to rest: a damper on the hub's height (N s/m; about critical for the wheel
-  /// of 25 kg on 2e5 N/m), generalized-alpha at rho_inf 0.5 with h 5e-4 s, at rest when the
-  /// kinetic energy stays below 1e-4 J for 0.02 s, at most 2 s.
-  double integration_hub_damping = 4000.0;
-  double shift = 1e-3;             ///< hub shift of Kx and Ky, m (the manual: of the order of 0.01 m over a test)
-  double yaw = 0.5 * std::numbers::pi / 180.0;  ///< hub turn of Kaz, rad (the manual: about 0.5 deg)
-  double load_step = 0.05;         ///< relative load change of Kz
-  tire::StaticEquilibriumOptions solver{tire::EquilibriumSolver::kinsol, 1e-8, 1.0, 100};
-};
-
-/// Static results at one load (the manual's Figure 33.116 columns).
-struct StaticResult {
-  double load = 0.0;                   ///< N
-  double deflection = 0.0;             ///< R0 - hub height (without hub coupling: the centre's), m
-  double centre_height = 0.0;          ///< loaded radius, m
-  double contact_patch_length = 0.0;   ///< m
-  double kx = 0.0, ky = 0.0, kz = 0.0; ///< N/m
-  double kaz = 0.0;                    ///< N m/rad
-  double rot_z_sticking_factor = 0.0;  ///< k_mz, m
-  /// The forces (moment) of the +-shifts, road on tire: Fx(+dx), Fx(-dx), Fy(+dy), Fy(-dy) in N;
-  /// Mz(+dalpha), Mz(-dalpha) in N m (for the symmetry checks).
-  double fx_plus = 0.0, fx_minus = 0.0, fy_plus = 0.0, fy_minus = 0.0, mz_plus = 0.0, mz_minus = 0.0;
-  std::size_t bristles_in_contact = 0;
-  std::size_t bristles_sliding_in_shifts = 0;  ///< largest number sliding in any shifted state
 };
 
 namespace detail {

@@ -24,6 +24,7 @@
 #include "fetire/solve/kinsol.hpp"
 #include "fetire/solve/nonlinear_system.hpp"
 #include "fetire/tire/assembly.hpp"
+#include "fetire/tire/static_equilibrium_options.hpp"
 #include "fetire/tire/tire_model.hpp"
 
 namespace fetire::tire {
@@ -75,9 +76,6 @@ public:
 private:
   VectorX last_iterate_;
 };
-
-/// Which solver computes the equilibrium.
-enum class EquilibriumSolver { kinsol, ipopt };
 
 /// Options of inflated_equilibrium().
 struct InflationOptions {

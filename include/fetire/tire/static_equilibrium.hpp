@@ -19,6 +19,7 @@
 #include "fetire/solve/kinsol.hpp"
 #include "fetire/solve/nonlinear_system.hpp"
 #include "fetire/tire/inflation.hpp"
+#include "fetire/tire/static_equilibrium_options.hpp"
 #include "fetire/tire/tire_system.hpp"
 
 namespace fetire::tire {
@@ -55,16 +56,6 @@ private:
   System& system_;
   double time_;
   VectorX zero_;
-};
-
-/// Options of static_equilibrium().
-struct StaticEquilibriumOptions {
-  EquilibriumSolver solver = EquilibriumSolver::kinsol;
-  /// Convergence: max |F_i| / scale_i <= residual_tolerance, the scales being force_scale (N)
-  /// for translations and force_scale x 0.01 m for rotations.
-  double residual_tolerance = 1e-8;
-  double force_scale = 1.0;  ///< N
-  int max_iterations = 100;
 };
 
 /// The solved state: system coordinates and the solver's numbers.
