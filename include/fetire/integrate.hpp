@@ -7,6 +7,8 @@
 /// (state_file.hpp). Theory: docs/theory/integrators.md, docs/theory/integrators-sundials.md.
 #include "fetire/integrate/second_order_system.hpp"
 #include "fetire/integrate/integrator.hpp"
+#include "fetire/integrate/run_result.hpp"
+#include "fetire/integrate/sundials_shell.hpp"
 #include "fetire/integrate/ida.hpp"
 #include "fetire/integrate/cvode.hpp"
 #include "fetire/integrate/generalized_alpha_options.hpp"

@@ -7,6 +7,8 @@
 /// standing wheel's turn, the wheel driven forward, the hub coupling bushing, the automatic
 /// series and the bounce test. Theory: docs/theory/rig.md.
 #include "fetire/rig/controls.hpp"
+#include "fetire/rig/options.hpp"
+#include "fetire/rig/results.hpp"
 #include "fetire/rig/monitor.hpp"
 #include "fetire/rig/rig_tire.hpp"
 #include "fetire/rig/static_tests.hpp"

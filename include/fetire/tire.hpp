@@ -18,3 +18,4 @@
 #include "fetire/tire/modes.hpp"
 #include "fetire/tire/tire_system.hpp"
 #include "fetire/tire/static_equilibrium.hpp"
+#include "fetire/tire/static_equilibrium_options.hpp"
