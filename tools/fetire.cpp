@@ -48,6 +48,7 @@
 #include <iostream>
 #include <string>
 #include <type_traits>
+#include <variant>
 
 #include "fetire/element/corotational.hpp"
 #include "fetire/element/craig_bampton.hpp"
@@ -55,6 +56,7 @@
 #include "fetire/io/tire_file.hpp"
 #include "fetire/io/vtk.hpp"
 #include "fetire/material/laminate.hpp"
+#include "fetire/material/zone_material.hpp"
 #include "fetire/tire/shell_properties.hpp"
 
 #include "commands.hpp"
@@ -116,10 +118,14 @@ int run_info(const std::string& tire_file, const std::string& vtu_file) {
   for (std::size_t z = 0; z < tire.zones.size(); ++z) {
     const auto& zone = tire.zones[z];
     const auto& l = laminates[z];
-    std::cout << "  zone " << zone.name << ": " << zone.layers.size() << " layers, thickness " << l.thickness * 1e3
-              << " mm, reference " << zone.reference_from_inner_face * 1e3 << " mm from the inner face\n";
-    for (const auto& layer : zone.layers) std::cout << "    - " << material::layer_name(layer) << ", "
-                                                    << material::layer_thickness(layer) * 1e3 << " mm\n";
+    if (const auto* stack = std::get_if<material::LayerStack>(&zone.material)) {
+      std::cout << "  zone " << zone.name << ": " << stack->layers.size() << " layers, thickness " << l.thickness * 1e3
+                << " mm, reference " << stack->reference_from_inner_face * 1e3 << " mm from the inner face\n";
+      for (const auto& layer : stack->layers) std::cout << "    - " << material::layer_name(layer) << ", "
+                                                        << material::layer_thickness(layer) * 1e3 << " mm\n";
+    } else {
+      std::cout << "  zone " << zone.name << ": given section stiffness, thickness " << l.thickness * 1e3 << " mm\n";
+    }
     print_matrix(std::cout, "A", "N/m", l.A);
     print_matrix(std::cout, "B", "N", l.B);
     print_matrix(std::cout, "D", "N m", l.D);

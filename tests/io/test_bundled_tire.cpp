@@ -28,7 +28,8 @@ TEST_CASE("the bundled 195/70 R15 tire has a realistic mass (7-10 kg) and geomet
     innermost = std::min(innermost, p[mesh::radial]);
   }
   const std::size_t sidewall = tire.zone_index("sidewall");
-  const double outside = laminates[sidewall].thickness - tire.zones[sidewall].reference_from_inner_face;
+  const double outside = laminates[sidewall].thickness -
+                         std::get<material::LayerStack>(tire.zones[sidewall].material).reference_from_inner_face;
   CHECK(2.0 * (widest + outside) == Approx(0.195).epsilon(0.03));
   // Rim 15 in: beads just above the 190.5 mm bead seat; tread outside the crown.
   CHECK(innermost > 0.1905);

@@ -250,7 +250,7 @@ namespace {
 /// 3 kN on 12 x 60, the free-rolling test), so Fy(-alpha) = -Fy(alpha) holds only about that offset.
 TireDescription mirror_symmetric(TireDescription tire) {
   for (MaterialZone& zone : tire.zones)
-    for (material::Layer& layer : zone.layers)
+    for (material::Layer& layer : std::get<material::LayerStack>(zone.material).layers)
       std::visit(
           [](auto& ply) {
             if constexpr (requires { ply.angle; })

@@ -11,16 +11,19 @@
 
 #include "fetire/core/error.hpp"
 #include "fetire/core/fwd.hpp"
-#include "fetire/material/layer.hpp"
+#include "fetire/material/zone_material.hpp"
 #include "fetire/mesh/profile.hpp"
 
 namespace fetire {
 
-/// A material zone of the profile: an ordered layer stack.
+/// A material zone of the profile: its name and its material, either a layer stack (the
+/// tire file's `layers`, about a reference surface `reference_from_inner_face_m` from the
+/// inner face) or a given stiffness (`section_stiffness`) about the shell reference surface
+/// (the profile). The shell reads it through material::section_properties()
+/// (material/concepts.hpp, the material seam).
 struct MaterialZone {
   std::string name;
-  std::vector<material::Layer> layers;  ///< from the inner face (cavity side) outward
-  double reference_from_inner_face = 0; ///< distance of the shell reference surface (the profile) from the inner face, m
+  material::ZoneMaterialModel material;
 };
 
 /// Groove pattern of the tread (33.3.3.2, Figures 33.42-33.44).

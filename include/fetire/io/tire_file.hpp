@@ -3,13 +3,15 @@
 /// Reads a JSON tire file (schema: docs/file-formats.md, "Tire file") into a
 /// TireDescription. Every problem is a FileError naming the file, the key path, the value
 /// and what was expected; nothing is defaulted silently (optional keys and their defaults
-/// are listed in the schema).
+/// are listed in the schema). A zone's material is a layer stack (`layers`) or a given
+/// stiffness (`section_stiffness`); section_stiffness_json() writes the latter.
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,7 +19,9 @@
 #include "fetire/core/fwd.hpp"
 #include "fetire/description/tire_description.hpp"
 #include "fetire/io/json_reader.hpp"
+#include "fetire/material/given_stiffness.hpp"
 #include "fetire/material/layer.hpp"
+#include "fetire/material/layer_stack.hpp"
 #include "fetire/mesh/profile.hpp"
 
 namespace fetire::io {
@@ -106,21 +110,140 @@ inline material::Layer read_layer(const JsonReader& r) {
   r["type"].fail("\"rubber\", \"cord_ply\" or \"orthotropic_ply\"");
 }
 
+/// A square matrix as the tire file writes it, row by row.
+template <typename Derived>
+nlohmann::json matrix_json(const Eigen::MatrixBase<Derived>& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+/// A square matrix of numbers written row by row, [[a00, a01, ...], [a10, ...], ...].
+template <int N>
+Eigen::Matrix<double, N, N> read_square_matrix(const JsonReader& r, const std::string& what) {
+  const std::string n = std::to_string(N);
+  if (!r.json().is_array() || r.json().size() != static_cast<std::size_t>(N))
+    r.fail("a " + n + " x " + n + " matrix, " + n + " rows of " + n + " numbers [[...], ...] (" + what + ")");
+  Eigen::Matrix<double, N, N> m;
+  for (int i = 0; i < N; ++i) {
+    const auto row = r[static_cast<std::size_t>(i)];
+    if (!row.json().is_array() || row.json().size() != static_cast<std::size_t>(N))
+      row.fail("a row of " + n + " numbers (" + what + ")");
+    for (int j = 0; j < N; ++j) m(i, j) = row[static_cast<std::size_t>(j)].number();
+  }
+  return m;
+}
+
+/// Refuses an entry (i, j) that differs from (j, i) by more than the material's symmetry
+/// tolerance of `scale` (material/given_stiffness.hpp), naming the entry above the diagonal.
+template <int N>
+void require_symmetric(const JsonReader& r, const Eigen::Matrix<double, N, N>& m, double scale) {
+  for (int i = 0; i < N; ++i)
+    for (int j = i + 1; j < N; ++j)
+      if (!material::detail::symmetric_pair(m(i, j), m(j, i), scale)) {
+        std::ostringstream tolerance;
+        tolerance.precision(3);
+        tolerance << material::detail::symmetry_tolerance * scale;
+        const auto mirror = r[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)];
+        r[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].fail(
+            "the value of " + mirror.key() + " (" + mirror.shown() + ") to within " + tolerance.str() +
+            " (a symmetric matrix)");
+      }
+}
+
+/// Refuses a diagonal entry <= 0 of a matrix that must be positive definite.
+template <int N>
+void require_positive_diagonal(const JsonReader& r, const Eigen::Matrix<double, N, N>& m, const std::string& what) {
+  for (int k = 0; k < N; ++k)
+    if (!(m(k, k) > 0.0))
+      r[static_cast<std::size_t>(k)][static_cast<std::size_t>(k)].fail("a diagonal entry > 0 (" + what + ")");
+}
+
+/// A zone's given stiffness (`section_stiffness`): A, B, D, transverse shear, thickness and
+/// the mass moments about the shell reference surface, checked as material::validate does.
+inline material::GivenStiffness read_section_stiffness(const JsonReader& r) {
+  r.only_keys({"A_N_per_m", "B_N", "D_N_m", "transverse_shear_N_per_m", "thickness_m", "mass_per_area_kg_per_m2",
+               "first_mass_moment_per_area_kg_per_m", "rotary_inertia_per_area_kg"});
+  namespace md = material::detail;
+  material::GivenStiffness s;
+  const auto a = r["A_N_per_m"], b = r["B_N"], d = r["D_N_m"], shear = r["transverse_shear_N_per_m"];
+  s.A = read_square_matrix<3>(a, "extensional stiffness A, N/m, Voigt xx, yy, xy");
+  s.B = read_square_matrix<3>(b, "coupling stiffness B, N, Voigt xx, yy, xy");
+  s.D = read_square_matrix<3>(d, "bending stiffness D, N m, Voigt xx, yy, xy");
+  s.transverse_shear = read_square_matrix<2>(shear, "transverse-shear stiffness, N/m, for gamma_xz, gamma_yz");
+  require_symmetric(a, s.A, md::largest_entry(s.A));
+  require_symmetric(d, s.D, md::largest_entry(s.D));
+  require_symmetric(b, s.B, md::coupling_scale(s.A, s.D));
+  require_symmetric(shear, s.transverse_shear, md::largest_entry(s.transverse_shear));
+  require_positive_diagonal(a, s.A, "A of a positive definite [[A, B], [B, D]]");
+  require_positive_diagonal(d, s.D, "D of a positive definite [[A, B], [B, D]]");
+  require_positive_diagonal(shear, s.transverse_shear, "a positive definite transverse-shear stiffness");
+  const double abd_eigenvalue = md::scaled_smallest_eigenvalue(md::section_matrix(s.A, s.B, s.D));
+  if (!(abd_eigenvalue > 0.0))
+    r.fail("a positive definite [[A, B], [B, D]] (its smallest eigenvalue scaled to unit diagonal is " +
+           md::number_text(abd_eigenvalue) + ")");
+  const double shear_eigenvalue = md::scaled_smallest_eigenvalue(Matrix2(s.transverse_shear));
+  if (!(shear_eigenvalue > 0.0))
+    shear.fail("a positive definite transverse-shear stiffness (its smallest eigenvalue scaled to unit diagonal is " +
+               md::number_text(shear_eigenvalue) + ")");
+  s.thickness = r["thickness_m"].positive("section thickness, m");
+  s.mass_per_area = r["mass_per_area_kg_per_m2"].positive("mass per area, kg/m^2");
+  const auto first_moment = r["first_mass_moment_per_area_kg_per_m"];
+  s.first_mass_moment_per_area = first_moment.number();
+  s.rotary_inertia_per_area = r["rotary_inertia_per_area_kg"].positive("rotary inertia per area about the reference surface, kg");
+  if (!md::mass_spread_through_thickness(s.mass_per_area, s.first_mass_moment_per_area, s.rotary_inertia_per_area))
+    first_moment.fail("first_mass_moment^2 < mass_per_area * rotary_inertia_per_area = " +
+                      md::number_text(s.mass_per_area * s.rotary_inertia_per_area) +
+                      " kg^2/m^2 (a mass spread through the thickness)");
+  // The material's own check, so that the file and the API accept the same sections.
+  try {
+    material::validate(s);
+  } catch (const ArgumentError& e) {
+    r.fail(std::string("a section the material accepts: ") + e.what());
+  }
+  return s;
+}
+
+/// A zone's layers (`layers`, inner face first) and the reference surface in them.
+inline material::LayerStack read_layer_stack(const JsonReader& r) {
+  material::LayerStack stack;
+  double thickness = 0.0;
+  for (const auto& layer_reader : r["layers"].array(1)) {
+    stack.layers.push_back(read_layer(layer_reader));
+    thickness += material::layer_thickness(stack.layers.back());
+  }
+  stack.reference_from_inner_face =
+      r["reference_from_inner_face_m"].number_in(0.0, thickness, "within the stack, 0 to its thickness in m");
+  return stack;
+}
+
 inline std::vector<MaterialZone> read_zones(const JsonReader& r, std::map<std::string, std::size_t>& index) {
   std::vector<MaterialZone> zones;
   const auto members = r.members();
   if (members.empty()) r.fail("at least one material zone");
+  const std::string models = "a layer stack ('layers' and 'reference_from_inner_face_m') or a given stiffness "
+                             "('section_stiffness')";
   for (const auto& [name, zone_reader] : members) {
-    zone_reader.only_keys({"layers", "reference_from_inner_face_m"});
+    zone_reader.only_keys({"layers", "reference_from_inner_face_m", "section_stiffness"});
     MaterialZone zone;
     zone.name = name;
-    double thickness = 0.0;
-    for (const auto& layer_reader : zone_reader["layers"].array(1)) {
-      zone.layers.push_back(read_layer(layer_reader));
-      thickness += material::layer_thickness(zone.layers.back());
+    const bool layers = zone_reader.has("layers"), given = zone_reader.has("section_stiffness");
+    if (layers && given) zone_reader.fail(models + ", not both");
+    if (given) {
+      if (zone_reader.has("reference_from_inner_face_m"))
+        zone_reader["reference_from_inner_face_m"].fail(
+            "no reference beside 'section_stiffness' (a given stiffness is about the shell reference surface, the "
+            "profile; the key belongs to a layer stack)");
+      zone.material = read_section_stiffness(zone_reader["section_stiffness"]);
+    } else if (layers) {
+      zone.material = read_layer_stack(zone_reader);
+    } else {
+      zone_reader.fail(models);
     }
-    zone.reference_from_inner_face =
-        zone_reader["reference_from_inner_face_m"].number_in(0.0, thickness, "within the stack, 0 to its thickness in m");
     index[name] = zones.size();
     zones.push_back(std::move(zone));
   }
@@ -298,6 +421,21 @@ inline TireDescription read_tire_file(const std::string& file) {
                                                      "segments along the profile, at least one per profile piece");
   tire.mesh.sections = mesh_reader["n_alpha"].integer_in(3, 100000, "sections round the wheel, at least 3");
   return tire;
+}
+
+/// A given stiffness as the tire file's `section_stiffness` object (docs/file-formats.md,
+/// "Given stiffness"), the counterpart of the reader: every number is written so that it reads
+/// back exactly (nlohmann::json writes the shortest text that round-trips a double).
+inline nlohmann::json section_stiffness_json(const material::GivenStiffness& s) {
+  using detail::matrix_json;
+  return {{"A_N_per_m", matrix_json(s.A)},
+          {"B_N", matrix_json(s.B)},
+          {"D_N_m", matrix_json(s.D)},
+          {"transverse_shear_N_per_m", matrix_json(s.transverse_shear)},
+          {"thickness_m", s.thickness},
+          {"mass_per_area_kg_per_m2", s.mass_per_area},
+          {"first_mass_moment_per_area_kg_per_m", s.first_mass_moment_per_area},
+          {"rotary_inertia_per_area_kg", s.rotary_inertia_per_area}};
 }
 
 } // namespace fetire::io

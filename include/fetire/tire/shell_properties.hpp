@@ -4,25 +4,26 @@
 /// of every material zone, the shell mass and its distribution over the zones.
 
 #include <cstddef>
-#include <span>
 #include <string>
 #include <vector>
 
 #include "fetire/core/error.hpp"
 #include "fetire/description/tire_description.hpp"
 #include "fetire/material/laminate.hpp"
+#include "fetire/material/zone_material.hpp"
 #include "fetire/mesh/tire_mesh.hpp"
 
 namespace fetire {
 
-/// The laminate (ABD, shear, mass moments) of each material zone, in zone order.
-/// \throws ArgumentError naming the zone when a stack is invalid.
+/// The section properties (ABD, shear, mass moments) of each material zone, in zone order:
+/// the one place the tire takes its material (material/concepts.hpp).
+/// \throws ArgumentError naming the zone when its layer stack or given stiffness is invalid.
 inline std::vector<material::Laminate> zone_laminates(const TireDescription& tire) {
   std::vector<material::Laminate> laminates;
   laminates.reserve(tire.zones.size());
   for (const auto& zone : tire.zones) {
     try {
-      laminates.push_back(material::laminate(std::span<const material::Layer>(zone.layers), zone.reference_from_inner_face));
+      laminates.push_back(material::section_properties(zone.material));
     } catch (const ArgumentError& e) {
       throw ArgumentError("material zone '" + zone.name + "': " + e.what());
     }
