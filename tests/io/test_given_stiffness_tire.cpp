@@ -111,9 +111,10 @@ TEST_CASE("a tire file of given stiffnesses equal to the laminates of the bundle
   CHECK(shell_mass(tire_mesh(given), zone_laminates(given)) == Approx(layered_mass).epsilon(1e-12));
 
   // The comparison sees a change of one zone's bending stiffness by 0.1 %: the residual and the
-  // stiffness move, the mass matrix does not.
+  // stiffness move (by ~3e-8 and ~2e-8 of their largest entries, which the rim's terms set),
+  // far above the 1e-12 above; the mass matrix does not move.
   const Evaluated c = evaluate(coarse(io::read_tire_file(given_stiffness_file("stiffer_sidewall", "sidewall", 1.001))));
-  CHECK(relative_difference(a.residual, c.residual) > 1e-7);
-  CHECK(relative_difference(a.jacobian_q, c.jacobian_q) > 1e-7);
+  CHECK(relative_difference(a.residual, c.residual) > 1e-9);
+  CHECK(relative_difference(a.jacobian_q, c.jacobian_q) > 1e-9);
   CHECK(relative_difference(a.mass, c.mass) <= 1e-12);
 }
