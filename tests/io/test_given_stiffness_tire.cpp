@@ -87,7 +87,7 @@ double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 } // namespace
 
 TEST_CASE("a tire file of given stiffnesses equal to the laminates of the bundled tire gives the same tire to round-off",
-          "[io][tire]") {
+          "[io][fast]") {
   const TireDescription layered = io::read_tire_file(bundled_tire);
   const TireDescription given = io::read_tire_file(given_stiffness_file("equal"));
   REQUIRE(given.zones.size() == layered.zones.size());
