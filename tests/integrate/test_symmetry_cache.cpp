@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "ring.hpp"
+
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -21,79 +23,8 @@ using fetire::integrate::GeneralizedAlphaOptions;
 using fetire::integrate::IntegratorStatistics;
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
-/// 40 unit masses on a ring (springs 1e4 N/m to both neighbours, 1e2 N/m and a damper of
-/// 50 N s/m to the ground, so that the motion settles to a travelling wave) over
-/// a stiff one-sided foundation (1e6 N/m per mass) that pushes them up where a parabolic bump,
-/// 5 masses wide and 10 mm high, is above them; the bump travels round at 200 masses per
-/// second, so masses enter and leave the "patch" every step, as on the rolling tire.
-///     F_i = q_ddot_i + d q_dot_i + k (2 q_i - q_{i-1} - q_{i+1}) + k_g q_i - k_c max(0, w(i - c(t)) - q_i)
-/// Its symmetry: the state at c + k is the state at c moved on by k masses.
-class RingUnderMovingPatch {
-public:
-  RingUnderMovingPatch() : residual_(Eigen::VectorXd::Zero(n_)) {
-    std::vector<Eigen::Triplet<double, int>> pattern;
-    for (int i = 0; i < n_; ++i)
-      for (const int j : {(i + n_ - 1) % n_, i, (i + 1) % n_}) pattern.emplace_back(i, j, 0.0);
-    SparseMatrix zero(n_, n_);
-    zero.setFromTriplets(pattern.begin(), pattern.end());
-    zero.makeCompressed();
-    mass_ = damping_ = jacobian_q_ = zero;
-    for (int i = 0; i < n_; ++i) {
-      mass_.coeffRef(i, i) = 1.0;
-      damping_.coeffRef(i, i) = d_;
-    }
-  }
-  Eigen::Index size() const { return n_; }
-  void evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, const Eigen::VectorXd& q_ddot,
-                bool jacobians) {
-    ++evaluations;
-    for (int i = 0; i < n_; ++i) {
-      const double left = q[(i + n_ - 1) % n_], right = q[(i + 1) % n_];
-      const double penetration = bump(t, i) - q[i];
-      residual_[i] = q_ddot[i] + d_ * q_dot[i] + k_ * (2.0 * q[i] - left - right) + k_ground_ * q[i] -
-                     (penetration > 0.0 ? k_contact_ * penetration : 0.0);
-      if (!jacobians) continue;
-      jacobian_q_.coeffRef(i, i) = 2.0 * k_ + k_ground_ + (penetration > 0.0 ? k_contact_ : 0.0);
-      jacobian_q_.coeffRef(i, (i + n_ - 1) % n_) = -k_;
-      jacobian_q_.coeffRef(i, (i + 1) % n_) = -k_;
-    }
-  }
-  const Eigen::VectorXd& residual() const { return residual_; }
-  const SparseMatrix& jacobian_q() const { return jacobian_q_; }
-  const SparseMatrix& jacobian_qdot() const { return damping_; }
-  const SparseMatrix& mass() const { return mass_; }
-  void accept_step(double, const Eigen::VectorXd&, const Eigen::VectorXd&) {}
-  bool coordinate_is_angle(Eigen::Index) const { return false; }
-
-  // The symmetry: the phase is the bump's centre in masses; moved on by k, mass i holds what
-  // mass i - k held (residuals alike).
-  double symmetry_phase(double t, const Eigen::VectorXd&) const { return symmetric ? centre(t) : std::nan(""); }
-  void symmetry_map_residual(int k, const Eigen::VectorXd&, const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
-    out.resize(n_);
-    for (int i = 0; i < n_; ++i) out[wrap(i - k)] = in[i];
-  }
-  void symmetry_map_correction(int k, const Eigen::VectorXd&, const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
-    out.resize(n_);
-    for (int i = 0; i < n_; ++i) out[i] = in[wrap(i - k)];
-  }
-  bool symmetric = true;
-  int evaluations = 0;
-
-private:
-  static int wrap(int i) { return ((i % n_) + n_) % n_; }
-  static double centre(double t) { return 10.0 + 200.0 * t; }
-  static double bump(double t, int i) {
-    // The distance round the ring from the bump's centre, in masses.
-    const double s = std::remainder(i - centre(t), static_cast<double>(n_)) / 5.0;
-    return std::abs(s) < 1.0 ? 0.01 * (1.0 - s * s) : -1.0;
-  }
-  static constexpr int n_ = 40;
-  double k_ = 1e4, k_ground_ = 1e2, k_contact_ = 1e6, d_ = 50.0;
-  SparseMatrix mass_, damping_, jacobian_q_;
-  Eigen::VectorXd residual_;
-};
-
-static_assert(fetire::integrate::SymmetricSystem<RingUnderMovingPatch>);
+/// The ring of ring.hpp with its bump travelling round (its defaults).
+using RingUnderMovingPatch = fetire::test::RingUnderPatch;
 
 GeneralizedAlphaOptions ring_options(int keep, int cache) {
   GeneralizedAlphaOptions o;

@@ -98,15 +98,13 @@ private:
       return;
     }
     if (tau == 0.0) return;
-    double projection_value = 0.0;
-    Eigen::Map<Eigen::Matrix<double, 1, Eigen::Dynamic>> projection(&projection_value, 1);
     Eigen::Block<Part, Eigen::Dynamic, Eigen::Dynamic> bottom(part, 1, 0, part.rows() - 1, 1);
-    projection.noalias() = essential.adjoint() * bottom;
-    projection += part.row(0);
-    part.row(0) -= tau * projection;
+    double projection = (essential.adjoint() * bottom).value();  // v^T part, then + part_0
+    projection += part(0, 0);
+    part(0, 0) -= tau * projection;
     auto scaled = scaled_essential_.head(part.rows() - 1);
     scaled = tau * essential;
-    bottom.noalias() -= scaled * projection;
+    bottom.noalias() -= projection * scaled;
   }
 
   void size_workspaces(Eigen::Index n) {

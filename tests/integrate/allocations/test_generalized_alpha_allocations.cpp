@@ -1,14 +1,17 @@
 // Generalized-alpha's step loop allocates nothing once its workspaces are sized
 // (integrate/generalized_alpha.hpp, issue 22 item 7): every strategy of the Newton matrix
 // (full Newton, kept factorisation with and without Anderson acceleration, local correction,
-// symmetry cache), fixed and adaptive steps, on a ring of masses under a stiff patch whose
-// evaluation itself allocates nothing. The count is of every heap allocation of the process
-// (malloc and its kin, which operator new, Eigen and SuiteSparse's KLU all call), replaced
-// below through glibc's __libc_* entry points; so this test is a program of its own.
+// symmetry cache), fixed and adaptive steps, on the ring of masses under a stiff patch of
+// tests/integrate/ring.hpp, whose evaluation itself allocates nothing. The count is of every
+// heap allocation of the process (malloc and its kin, which operator new, Eigen and
+// SuiteSparse's KLU all call), replaced below through glibc's __libc_* entry points; so this
+// test is a program of its own.
 // Under AddressSanitizer, which owns malloc, it reports that it cannot count and passes.
 #include "fetire/integrate/generalized_alpha.hpp"
 
 #include <catch2/catch.hpp>
+
+#include "../ring.hpp"
 
 #include <atomic>
 #include <cerrno>
@@ -69,91 +72,8 @@ namespace {
 using fetire::integrate::GeneralizedAlpha;
 using fetire::integrate::GeneralizedAlphaOptions;
 using fetire::integrate::NewtonMatrixStrategy;
-using SparseMatrix = fetire::SparseMatrix;
 
-/// 40 unit masses on a ring (springs 1e4 N/m to both neighbours, 1e2 N/m and 50 N s/m to the
-/// ground) under a stiff one-sided foundation (1e6 N/m) where a parabolic bump, 5 masses wide
-/// and 10 mm high, is above them. Either the bump travels round at 200 masses per second
-/// (`moving`), or it stays and pulses (height times 1 + 0.5 sin(2 pi 30 t)) over masses held
-/// by hardening springs k_h q^3 (k_h = 1e8 N/m^3, masses 8-12). Symmetric (the phase is the
-/// bump's centre in masses; only the moving ring has the symmetry), with a local change (the
-/// hardening springs' stiffness since the last evaluation with Jacobians, on their fixed
-/// masses). Everything it computes is written in place.
-class Ring {
-public:
-  explicit Ring(bool moving)
-      : moving_(moving), residual_(Eigen::VectorXd::Zero(n_)), hard_at_jacobians_(Eigen::VectorXd::Zero(n_)) {
-    std::vector<Eigen::Triplet<double, int>> pattern;
-    for (int i = 0; i < n_; ++i)
-      for (const int j : {(i + n_ - 1) % n_, i, (i + 1) % n_}) pattern.emplace_back(i, j, 0.0);
-    SparseMatrix zero(n_, n_);
-    zero.setFromTriplets(pattern.begin(), pattern.end());
-    zero.makeCompressed();
-    mass_ = damping_ = jacobian_q_ = zero_ = change_ = zero;
-    for (int i = 0; i < n_; ++i) {
-      mass_.coeffRef(i, i) = 1.0;
-      damping_.coeffRef(i, i) = d_;
-    }
-  }
-  Eigen::Index size() const { return n_; }
-  void evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot, const Eigen::VectorXd& q_ddot,
-                bool jacobians) {
-    for (int i = 0; i < n_; ++i) {
-      const double left = q[wrap(i - 1)], right = q[wrap(i + 1)];
-      const double penetration = bump(t, i) - q[i];
-      const double hard = hardening(i);
-      residual_[i] = q_ddot[i] + d_ * q_dot[i] + k_ * (2.0 * q[i] - left - right) + k_ground_ * q[i] +
-                     hard * q[i] * q[i] * q[i] - (penetration > 0.0 ? k_contact_ * penetration : 0.0);
-      if (!jacobians) continue;
-      hard_at_jacobians_[i] = 3.0 * hard * q[i] * q[i];
-      jacobian_q_.coeffRef(i, i) =
-          2.0 * k_ + k_ground_ + hard_at_jacobians_[i] + (penetration > 0.0 ? k_contact_ : 0.0);
-      jacobian_q_.coeffRef(i, wrap(i - 1)) = -k_;
-      jacobian_q_.coeffRef(i, wrap(i + 1)) = -k_;
-    }
-  }
-  const Eigen::VectorXd& residual() const { return residual_; }
-  const SparseMatrix& jacobian_q() const { return jacobian_q_; }
-  const SparseMatrix& jacobian_qdot() const { return damping_; }
-  const SparseMatrix& mass() const { return mass_; }
-  void accept_step(double, const Eigen::VectorXd&, const Eigen::VectorXd&) {}
-  bool coordinate_is_angle(Eigen::Index) const { return false; }
-
-  double symmetry_phase(double t, const Eigen::VectorXd&) const { return moving_ ? centre(t) : std::nan(""); }
-  void symmetry_map_residual(int k, const Eigen::VectorXd&, const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
-    out.resize(n_);
-    for (int i = 0; i < n_; ++i) out[wrap(i - k)] = in[i];
-  }
-  void symmetry_map_correction(int k, const Eigen::VectorXd&, const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
-    out.resize(n_);
-    for (int i = 0; i < n_; ++i) out[i] = in[wrap(i - k)];
-  }
-
-  void evaluate_local_change(double, const Eigen::VectorXd& q, const Eigen::VectorXd&, const Eigen::VectorXd&) {
-    for (int i = 0; i < n_; ++i) change_.coeffRef(i, i) = 3.0 * hardening(i) * q[i] * q[i] - hard_at_jacobians_[i];
-  }
-  const SparseMatrix& local_mass_change() const { return zero_; }
-  const SparseMatrix& local_jacobian_qdot_change() const { return zero_; }
-  const SparseMatrix& local_jacobian_q_change() const { return change_; }
-
-private:
-  static int wrap(int i) { return ((i % n_) + n_) % n_; }
-  double hardening(int i) const { return !moving_ && i >= 8 && i <= 12 ? 1e8 : 0.0; }
-  double centre(double t) const { return moving_ ? 10.0 + 200.0 * t : 10.0; }
-  double bump(double t, int i) const {
-    const double s = std::remainder(i - centre(t), static_cast<double>(n_)) / 5.0;
-    const double height = moving_ ? 0.01 : 0.01 * (1.0 + 0.5 * std::sin(2.0 * M_PI * 30.0 * t));
-    return std::abs(s) < 1.0 ? height * (1.0 - s * s) : -1.0;
-  }
-  static constexpr int n_ = 40;
-  bool moving_;
-  double k_ = 1e4, k_ground_ = 1e2, k_contact_ = 1e6, d_ = 50.0;
-  SparseMatrix mass_, damping_, jacobian_q_, zero_, change_;
-  Eigen::VectorXd residual_, hard_at_jacobians_;
-};
-
-static_assert(fetire::integrate::SymmetricSystem<Ring>);
-static_assert(fetire::integrate::LocalJacobianSystem<Ring>);
+using Ring = fetire::test::RingUnderPatch;  // tests/integrate/ring.hpp
 
 struct Setting {
   std::string name;
@@ -186,7 +106,9 @@ TEST_CASE("generalized-alpha's step loop allocates nothing once its workspaces a
   for (const Setting& setting : settings)
     for (const bool adaptive : {false, true}) {
       CAPTURE(setting.name, adaptive);
-      Ring ring(setting.moving);
+      Ring ring;
+      ring.moving = setting.moving;
+      if (!setting.moving) ring.hardening = 1e8;  // a patch that stays and pulses over hardening springs
       GeneralizedAlphaOptions o;
       o.step = 1e-3;
       o.adaptive = adaptive;
