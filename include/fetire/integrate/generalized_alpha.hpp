@@ -528,4 +528,5 @@ static_assert(Integrator<GeneralizedAlpha<detail::SecondOrderArchetype>>);
 
 /// Explicit instantiation (kind empty) or its extern declaration (kind `extern`) of the
 /// integrator on a system (instances/, docs/architecture.md "Build time").
-#define FETIRE_GENERALIZED_ALPHA_INSTANCES(kind, System) kind template class fetire::integrate::GeneralizedAlpha<System>;
+/// The system may hold commas (a template with several arguments).
+#define FETIRE_GENERALIZED_ALPHA_INSTANCES(kind, ...) kind template class fetire::integrate::GeneralizedAlpha<__VA_ARGS__>;

@@ -454,3 +454,13 @@ private:
 };
 
 } // namespace fetire::tire
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+// Generalized-alpha on the tire on the road, compiled once (instances/tire_integrator.cpp):
+// the bounce test, the tire's road tests and the rolling benchmark integrate this system.
+#include "fetire/contact/brush_stribeck.hpp"
+#include "fetire/element/craig_bampton.hpp"
+#include "fetire/integrate/generalized_alpha.hpp"
+FETIRE_GENERALIZED_ALPHA_INSTANCES(extern, fetire::tire::TireSystem<fetire::element::CraigBamptonTrapezoid,
+                                                                    fetire::contact::BrushStribeck>)
+#endif
