@@ -1,5 +1,6 @@
-// The element's evaluation, compiled once for fetire's own programs (element/floating_frame.hpp,
-// FETIRE_ELEMENT_INSTANCES): both element policies share it.
+// The element's evaluation (frame, state, tangents), compiled once for fetire's own programs
+// (element/floating_frame.hpp, FETIRE_ELEMENT_EVALUATION_INSTANCES): both element policies
+// share it.
 #include "fetire/element/floating_frame.hpp"
 
-FETIRE_ELEMENT_INSTANCES()
+FETIRE_ELEMENT_EVALUATION_INSTANCES()

@@ -53,7 +53,10 @@ endif()
 
 # Every public header compiles alone (STYLE.md 11): a generated translation unit per header of
 # include/fetire includes it, twice (the include guard), and nothing else. They parse but
-# instantiate nothing, so they are compiled without optimisation.
+# instantiate nothing, so they are compiled without optimisation, and they see the extern
+# declarations of fetire's own build (FETIRE_EXTERN_TEMPLATES): a header's inline code that
+# calls a heavy template (the given stiffness's eigenvalue checks) does not compile it again
+# here, and the declarations themselves are checked to compile alone.
 file(GLOB_RECURSE fetire_public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/fetire/*.hpp)
 set(header_alone_sources)
@@ -66,6 +69,7 @@ foreach(header ${fetire_public_headers})
 endforeach()
 add_library(fetire_header_alone OBJECT ${header_alone_sources})
 target_link_libraries(fetire_header_alone PRIVATE fetire::fetire)
+target_compile_definitions(fetire_header_alone PRIVATE FETIRE_EXTERN_TEMPLATES)
 target_compile_options(fetire_header_alone PRIVATE -Wall -Wextra -Wpedantic -O0)
 
 add_subdirectory(install)

@@ -801,35 +801,42 @@ void floating_frame_tangents_by_dual_numbers(const ElementReference& reference, 
 
 } // namespace fetire::element
 
-/// The element's templates that fetire's own programs compile once, in the instances library
-/// (instances/element.cpp), instead of in every translation unit that evaluates an element:
-/// `FETIRE_ELEMENT_INSTANCES(extern)` declares them, `FETIRE_ELEMENT_INSTANCES()` defines them.
-/// FETIRE_EXTERN_TEMPLATES is set by fetire's own build only; a program that embeds fetire
-/// header-only instantiates them where it uses them (docs/architecture.md, "Build time").
-#define FETIRE_ELEMENT_INSTANCES(kind)                                                                              \
-  namespace fetire::element {                                                                                       \
+/// The element's templates that fetire's own programs compile once, in the instances library,
+/// instead of in every translation unit that evaluates an element: its reference (the linear
+/// shell, its modes, the Craig-Bampton reduction; instances/element_reference.cpp) and its
+/// evaluation (frame, state, tangents; instances/element.cpp), two units that compile in
+/// parallel. `FETIRE_ELEMENT_INSTANCES(extern)` declares both halves; each unit defines its
+/// half with `FETIRE_ELEMENT_..._INSTANCES()`. FETIRE_EXTERN_TEMPLATES is set by fetire's own
+/// build only; a program that embeds fetire header-only instantiates them where it uses them
+/// (docs/architecture.md, "Build time").
+#define FETIRE_ELEMENT_REFERENCE_INSTANCES(kind)                                                                      \
+  namespace fetire::element {                                                                                         \
   kind template LinearShellMatrices linear_shell_matrices<>(const std::array<Vector2, 4>&, const material::Laminate&, \
-                                                            const DrillingParameters&);                             \
-  kind template ElementModes element_modes<>(const LinearShellMatrices&);                                           \
-  kind template std::shared_ptr<const ElementReference> make_element_reference<>(                                   \
-      const std::array<Vector2, 4>&, const material::Laminate&, const DrillingParameters&, const ElementDamping&);  \
-  namespace detail {                                                                                                \
-  kind template void geometric_frame_estimate<>(const ElementReference&, const Vector24&, Vector3&, Matrix3&);      \
-  kind template void solve_frame<>(const ElementReference&, const ElementPlacement&,                                \
-                                   const Eigen::Matrix<double, 6, 24>&, const Vector24&, double, int,               \
-                                   FloatingFrameData&);                                                             \
-  kind template void frame_element_state<double>(const ElementReference&, const ElementPlacement&,                  \
-                                                 const Eigen::Matrix<double, 6, 24>&, const Vector24&,              \
-                                                 const Vector24&, const Vector3&, const Matrix3&,                   \
-                                                 FrameElementState<double>&, Matrix24*);                            \
-  kind template void frame_element_tangents<>(const ElementReference&, const Eigen::Matrix<double, 6, 24>&,         \
-                                              const Vector24&, const Vector24&, const Matrix3&,                     \
-                                              const FrameElementState<double>&, Matrix24&, Matrix24&);              \
-  kind template void evaluate_floating_frame<>(const ElementReference&, const ElementPlacement&,                    \
-                                               const Eigen::Matrix<double, 6, 24>&, double, int,                    \
-                                               FloatingFrameData&, const Vector24&, const Vector24&, bool);         \
-  }                                                                                                                 \
+                                                            const DrillingParameters&);                               \
+  kind template ElementModes element_modes<>(const LinearShellMatrices&);                                             \
+  kind template std::shared_ptr<const ElementReference> make_element_reference<>(                                     \
+      const std::array<Vector2, 4>&, const material::Laminate&, const DrillingParameters&, const ElementDamping&);    \
   }
+#define FETIRE_ELEMENT_EVALUATION_INSTANCES(kind)                                                                    \
+  namespace fetire::element::detail {                                                                                \
+  kind template void geometric_frame_estimate<>(const ElementReference&, const Vector24&, Vector3&, Matrix3&);       \
+  kind template void solve_frame<>(const ElementReference&, const ElementPlacement&,                                 \
+                                   const Eigen::Matrix<double, 6, 24>&, const Vector24&, double, int,                \
+                                   FloatingFrameData&);                                                              \
+  kind template void frame_element_state<double>(const ElementReference&, const ElementPlacement&,                   \
+                                                 const Eigen::Matrix<double, 6, 24>&, const Vector24&,               \
+                                                 const Vector24&, const Vector3&, const Matrix3&,                    \
+                                                 FrameElementState<double>&, Matrix24*);                             \
+  kind template void frame_element_tangents<>(const ElementReference&, const Eigen::Matrix<double, 6, 24>&,          \
+                                              const Vector24&, const Vector24&, const Matrix3&,                      \
+                                              const FrameElementState<double>&, Matrix24&, Matrix24&);               \
+  kind template void evaluate_floating_frame<>(const ElementReference&, const ElementPlacement&,                     \
+                                               const Eigen::Matrix<double, 6, 24>&, double, int,                     \
+                                               FloatingFrameData&, const Vector24&, const Vector24&, bool);          \
+  }
+#define FETIRE_ELEMENT_INSTANCES(kind)   \
+  FETIRE_ELEMENT_REFERENCE_INSTANCES(kind) \
+  FETIRE_ELEMENT_EVALUATION_INSTANCES(kind)
 /// The tangents by dual numbers, the reference of the tests (a minute of compilation alone).
 #define FETIRE_ELEMENT_DUAL_TANGENT_INSTANCES(kind)                                                                 \
   kind template void fetire::element::detail::floating_frame_tangents_by_dual_numbers<fetire::Dual<48>>(           \

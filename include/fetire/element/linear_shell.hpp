@@ -181,7 +181,10 @@ inline void require_convex_quadrilateral(const std::array<Vector2, 4>& nodes,
   }
 }
 
-inline void require_section(const material::Laminate& s, const std::string& function) {
+// A template so that it is compiled where the linear shell is (an LLT of 6 x 6), not in every
+// unit that includes this header.
+template <typename = void>
+void require_section(const material::Laminate& s, const std::string& function) {
   Eigen::Matrix<double, 6, 6> abd;
   abd << s.A, s.B, s.B.transpose(), s.D;
   require_argument(abd.allFinite(), function + ": section A, B, D", "non-finite entries",

@@ -29,7 +29,6 @@
 /// The member functions are defined below the class, so that `extern template class`
 /// (FETIRE_GENERALIZED_ALPHA_INSTANCES) keeps a program's units from compiling them again.
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>

@@ -293,3 +293,17 @@ inline void write_json_file(const std::string& file, const nlohmann::json& docum
 }
 
 } // namespace fetire::io
+
+/// run_shell_problem for element policy E, compiled once for fetire's own programs
+/// (instances/shell_problem_*.cpp, one unit per element; see FETIRE_ELEMENT_INSTANCES in
+/// element/floating_frame.hpp).
+#define FETIRE_SHELL_PROBLEM_INSTANCES(kind, E)                           \
+  kind template nlohmann::json fetire::io::run_shell_problem<E>(          \
+      const fetire::io::ShellProblem&, const std::function<void(const fetire::shell::LoadIncrement&)>&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+#include "fetire/element/corotational.hpp"
+#include "fetire/element/craig_bampton.hpp"
+FETIRE_SHELL_PROBLEM_INSTANCES(extern, fetire::element::CraigBamptonTrapezoid)
+FETIRE_SHELL_PROBLEM_INSTANCES(extern, fetire::element::CorotationalTrapezoid)
+#endif

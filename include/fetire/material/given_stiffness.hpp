@@ -119,7 +119,11 @@ void require_finite_symmetric(const Eigen::Matrix<double, N, N>& m, const char* 
 /// shear; thickness, mass per area and rotary inertia per area > 0 and
 /// first_mass_moment^2 < mass_per_area * rotary_inertia (a mass spread through the thickness).
 /// \throws ArgumentError naming the field (and the entry), its value and what was expected.
-inline void validate(const GivenStiffness& s) {
+/// A template only so that a unit which includes this header without calling it does not
+/// compile the two eigenvalue solvers (about 4 s each unit at -O0); fetire's own build
+/// compiles it once (FETIRE_MATERIAL_INSTANCES, instances/material.cpp).
+template <typename = void>
+void validate(const GivenStiffness& s) {
   using namespace detail;
   const double a_scale = largest_entry(s.A), d_scale = largest_entry(s.D);
   require_finite_symmetric(s.A, "A [N/m]", a_scale);
@@ -185,3 +189,12 @@ inline GivenStiffness given_stiffness(const Laminate& l) {
 static_assert(ZoneMaterial<GivenStiffness>);
 
 } // namespace fetire::material
+
+/// validate() compiled once: `FETIRE_MATERIAL_INSTANCES(extern)` declares it,
+/// `FETIRE_MATERIAL_INSTANCES()` defines it (docs/architecture.md, "Build time").
+#define FETIRE_MATERIAL_INSTANCES(kind) \
+  kind template void fetire::material::validate<>(const fetire::material::GivenStiffness&);
+
+#ifdef FETIRE_EXTERN_TEMPLATES
+FETIRE_MATERIAL_INSTANCES(extern)
+#endif
