@@ -25,6 +25,14 @@ namespace fetire::test {
 
 using integrate::SparseMatrix;
 
+/// An n x n compressed sparse matrix of the triplets (entries at one place summed).
+inline SparseMatrix sparse_from_triplets(int n, const std::vector<Eigen::Triplet<double, int>>& triplets) {
+  SparseMatrix a(n, n);
+  a.setFromTriplets(triplets.begin(), triplets.end());
+  a.makeCompressed();
+  return a;
+}
+
 /// n equal masses m joined by springs k, the first spring to a wall; damping beta K.
 /// Natural frequencies omega_j = 2 sqrt(k/m) sin((2j - 1) pi / (2 (2n + 1))), j = 1..n.
 class SpringChain {
@@ -41,16 +49,10 @@ public:
       m.emplace_back(i, i, mass);
       for (int j = std::max(0, i - 1); j <= std::min(n - 1, i + 1); ++j) pattern.emplace_back(i, j, 0.0);
     }
-    auto build = [n](const std::vector<Eigen::Triplet<double, int>>& t) {
-      SparseMatrix a(n, n);
-      a.setFromTriplets(t.begin(), t.end());
-      a.makeCompressed();
-      return a;
-    };
     // One pattern (tridiagonal) for all three matrices, as the concept asks.
-    const SparseMatrix zero = build(pattern);
-    stiffness_ = zero + build(k);
-    mass_ = zero + build(m);
+    const SparseMatrix zero = sparse_from_triplets(n, pattern);
+    stiffness_ = zero + sparse_from_triplets(n, k);
+    mass_ = zero + sparse_from_triplets(n, m);
     damping_ = beta * stiffness_;
     stiffness_.makeCompressed();
     mass_.makeCompressed();
@@ -188,16 +190,10 @@ public:
         m.emplace_back(j, i, mij);
       }
     }
-    auto build = [n](const std::vector<Eigen::Triplet<double, int>>& t) {
-      SparseMatrix a(n, n);
-      a.setFromTriplets(t.begin(), t.end());
-      a.makeCompressed();
-      return a;
-    };
-    const SparseMatrix zero = build(pattern);
-    stiffness_ = zero + build(k);
-    damping_ = zero + build(c);
-    mass_ = zero + build(m);
+    const SparseMatrix zero = sparse_from_triplets(n, pattern);
+    stiffness_ = zero + sparse_from_triplets(n, k);
+    damping_ = zero + sparse_from_triplets(n, c);
+    mass_ = zero + sparse_from_triplets(n, m);
     for (SparseMatrix* a : {&stiffness_, &damping_, &mass_}) a->makeCompressed();
     jacobian_q_ = stiffness_;
   }

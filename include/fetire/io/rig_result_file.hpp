@@ -54,6 +54,9 @@ struct RigResultFile {
   rig::SeriesResult series;   ///< R0 and the finished loads, rebuilt
   RigResultInfo info;         ///< the settings are info.settings
   bool has_settings = false;  ///< the file has a "settings" object (without it info.settings are defaults: no resume)
+  /// The file has a `free_rolling` entry per load (its Fx, Fy, Mz are the curves' values at
+  /// zero slip; absent keys in it read as 0).
+  bool has_free_rolling = false;
 };
 
 namespace detail {
@@ -122,7 +125,7 @@ inline bool optional_bool(const JsonReader& object, const char* name) {
 inline std::vector<double> numbers(const JsonReader& value, std::size_t count, const std::string& as_many_as) {
   if (!value.json().is_array() || (count != std::string::npos && value.json().size() != count))
     value.fail(count == std::string::npos ? std::string("an array of numbers")
-                                          : "an array of " + std::to_string(count) + " numbers (as many as " +
+                                          : "an array of " + std::to_string(count) + " numbers (one per entry of " +
                                                 as_many_as + ")");
   std::vector<double> out;
   for (const JsonReader& entry : value.array()) out.push_back(entry.number());
@@ -303,10 +306,10 @@ inline nlohmann::ordered_json rig_result_json(const rig::SeriesResult& series, c
 }
 
 /// Reads a result file of rig_result_json (or one with the keys only, see the file
-/// comment). \throws FileError naming the file and the key: a missing required key, a wrong
-/// type, a column or curve whose length differs from its loads or its abscissa
-inline RigResultFile read_rig_result(const std::string& file) {
-  const nlohmann::json document = parse_json_file(file);
+/// comment), parsed as `document`; `file` names it in errors. \throws FileError naming the
+/// file and the key: a missing required key, a wrong type, a column or curve whose length
+/// differs from its loads or its abscissa
+inline RigResultFile read_rig_result(const nlohmann::json& document, const std::string& file) {
   const JsonReader root(document, file);
   root.only_keys({"tire", "loads_N", "static", "curves", "free_rolling", "standing_turn", "completed", "message",
                   "tire_file", "element", "coordinates", "wall_time_s", "settings"});
@@ -415,6 +418,7 @@ inline RigResultFile read_rig_result(const std::string& file) {
 
   if (root.has("free_rolling")) {
     const std::vector<JsonReader> entries = per_load(root["free_rolling"], false);
+    out.has_free_rolling = !entries.empty();
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const JsonReader& e = entries[i];
       e.only_keys({"load_N", "speed_m_per_s", "spin_rate_rad_per_s", "effective_radius_m", "centre_height_m", "Fx_N",
@@ -514,6 +518,10 @@ inline RigResultFile read_rig_result(const std::string& file) {
   }
   return out;
 }
+
+/// Reads the result file `file` (see read_rig_result(document, file)).
+/// \throws FileError naming the file: missing, not JSON, or as the reader above
+inline RigResultFile read_rig_result(const std::string& file) { return read_rig_result(parse_json_file(file), file); }
 
 /// The load as it appears in CSV file names: `2000` for 2000 N, `2500.5` for 2500.5 N.
 inline std::string rig_load_label(double load) {

@@ -136,25 +136,39 @@ struct SlipProgram {
   }
 };
 
-/// Settings of the lateral slip test.
-struct LateralSlipOptions {
+/// What the lateral and the longitudinal slip tests share: rolling at v0 from the free-rolling
+/// radius, a settling time at zero slip, the program of the slip quantity and the integrator.
+struct SlipTestOptions {
   double speed = 4.0;            ///< v0, m/s
   double effective_radius = 0.0; ///< r_e0 of the free-rolling test at this load, m (> 0)
-  double settle_time = 0.1;      ///< rolling straight before the program starts, s
-  /// The program of alpha in degrees (the manual's example: max 12, step 1, T_t 0.1, T_c 0.3, T_a 0.1).
-  SlipProgram program{12.0, 1.0, 0.1, 0.3, 0.1, 0.0};
-  double direction = 1.0;        ///< +1 or -1: turns the wheel to positive or negative alpha
+  double settle_time = 0.1;      ///< rolling at zero slip before the program starts, s
+  SlipProgram program;           ///< of alpha in degrees (lateral) or of s_x in % (longitudinal)
   integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
+
+  /// \throws ArgumentError naming `options` (the test's settings) and the field
+  void validate(const std::string& options) const {
+    require_argument(std::isfinite(speed) && speed > 0.0, options + ".speed [m/s]", speed, "> 0");
+    require_argument(std::isfinite(effective_radius) && effective_radius > 0.0, options + ".effective_radius [m]",
+                     effective_radius, "> 0 (run free_rolling first)");
+    require_argument(std::isfinite(settle_time) && settle_time >= 0.0, options + ".settle_time [s]", settle_time,
+                     ">= 0");
+    program.validate();
+  }
+};
+
+/// Settings of the lateral slip test.
+struct LateralSlipOptions : SlipTestOptions {
+  /// The manual's example program of alpha in degrees: max 12, step 1, T_t 0.1, T_c 0.3, T_a 0.1.
+  LateralSlipOptions() { program = SlipProgram{12.0, 1.0, 0.1, 0.3, 0.1, 0.0}; }
+  explicit LateralSlipOptions(const SlipTestOptions& shared) : SlipTestOptions(shared) {}
+  double direction = 1.0;        ///< +1 or -1: turns the wheel to positive or negative alpha
 };
 
 /// Settings of the longitudinal slip test.
-struct LongitudinalSlipOptions {
-  double speed = 4.0;            ///< v0, m/s
-  double effective_radius = 0.0; ///< r_e0 of the free-rolling test at this load, m (> 0)
-  double settle_time = 0.1;      ///< free rolling (s_x = 0) before the program starts, s
-  /// The program of s_x in % (the manual's example steps by 1 %).
-  SlipProgram program{10.0, 1.0, 0.1, 0.3, 0.1, 0.0};
-  integrate::GeneralizedAlphaOptions integrator = rolling_integrator();
+struct LongitudinalSlipOptions : SlipTestOptions {
+  /// A program of s_x in % in the manual's 1 % steps, to 10 %.
+  LongitudinalSlipOptions() { program = SlipProgram{10.0, 1.0, 0.1, 0.3, 0.1, 0.0}; }
+  explicit LongitudinalSlipOptions(const SlipTestOptions& shared) : SlipTestOptions(shared) {}
 };
 
 /// Settings of the standing wheel's turn.

@@ -132,22 +132,17 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
     r.free_rolling.spin_history.clear();
     if (detail::stopped_early(r.free_rolling.run, series, load, SeriesTest::free_rolling)) return series;
 
-    LateralSlipOptions lateral;
-    lateral.speed = options.speed;
-    lateral.effective_radius = r.free_rolling.effective_radius;
-    lateral.settle_time = options.settle_time;
-    lateral.program = options.lateral;
-    lateral.integrator = options.integrator;
-    r.lateral = lateral_slip_test(rig, at, lateral, monitor_for(load, SeriesTest::lateral_slip));
+    // Both slip tests roll at the series' speed from this load's free-rolling radius.
+    const auto slip_test = [&](const SlipProgram& program) {
+      return SlipTestOptions{options.speed, r.free_rolling.effective_radius, options.settle_time, program,
+                             options.integrator};
+    };
+    r.lateral = lateral_slip_test(rig, at, LateralSlipOptions(slip_test(options.lateral)),
+                                  monitor_for(load, SeriesTest::lateral_slip));
     if (detail::stopped_early(r.lateral.run, series, load, SeriesTest::lateral_slip)) return series;
 
-    LongitudinalSlipOptions longitudinal;
-    longitudinal.speed = options.speed;
-    longitudinal.effective_radius = r.free_rolling.effective_radius;
-    longitudinal.settle_time = options.settle_time;
-    longitudinal.program = options.longitudinal;
-    longitudinal.integrator = options.integrator;
-    r.longitudinal = longitudinal_slip_test(rig, at, longitudinal, monitor_for(load, SeriesTest::longitudinal_slip));
+    r.longitudinal = longitudinal_slip_test(rig, at, LongitudinalSlipOptions(slip_test(options.longitudinal)),
+                                            monitor_for(load, SeriesTest::longitudinal_slip));
     if (detail::stopped_early(r.longitudinal.run, series, load, SeriesTest::longitudinal_slip)) return series;
 
     r.max_yaw_moment_estimate = r.statics.rot_z_sticking_factor * rig.description().contact.f0 * load;

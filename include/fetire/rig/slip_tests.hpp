@@ -131,12 +131,6 @@ SlipRun run_slip_program(RigTire<E>& rig, const LoadedState& at, double speed, t
   return out;
 }
 
-inline void check_rolling(double speed, double effective_radius, const char* options) {
-  require_argument(std::isfinite(speed) && speed > 0.0, std::string(options) + ".speed [m/s]", speed, "> 0");
-  require_argument(std::isfinite(effective_radius) && effective_radius > 0.0,
-                   std::string(options) + ".effective_radius [m]", effective_radius, "> 0 (run free_rolling first)");
-}
-
 } // namespace detail
 
 /// Runs the lateral slip test from the load equilibrium `at` (see the file comment). A failed
@@ -145,12 +139,10 @@ inline void check_rolling(double speed, double effective_radius, const char* opt
 template <element::ElementFormulation E>
 LateralSlipCurve lateral_slip_test(RigTire<E>& rig, const LoadedState& at, LateralSlipOptions options,
                                    const TestMonitor& monitor = {}) {
-  detail::check_rolling(options.speed, options.effective_radius, "LateralSlipOptions");
+  options.program.start = options.settle_time;
+  options.validate("LateralSlipOptions");
   require_argument(options.direction == 1.0 || options.direction == -1.0, "LateralSlipOptions.direction",
                    options.direction, "+1 or -1");
-  require_argument(options.settle_time >= 0.0, "LateralSlipOptions.settle_time [s]", options.settle_time, ">= 0");
-  options.program.start = options.settle_time;
-  options.program.validate();
 
   const double spin_rate = options.speed / options.effective_radius, spin0 = at.hub_pose[4];
   const detail::SlipRun run = detail::run_slip_program(
@@ -231,10 +223,8 @@ inline tire::TimeFunction spin_for_slip(const SlipProgram& program, double speed
 template <element::ElementFormulation E>
 LongitudinalSlipCurve longitudinal_slip_test(RigTire<E>& rig, const LoadedState& at, LongitudinalSlipOptions options,
                                              const TestMonitor& monitor = {}) {
-  detail::check_rolling(options.speed, options.effective_radius, "LongitudinalSlipOptions");
-  require_argument(options.settle_time >= 0.0, "LongitudinalSlipOptions.settle_time [s]", options.settle_time, ">= 0");
   options.program.start = options.settle_time;
-  options.program.validate();
+  options.validate("LongitudinalSlipOptions");
 
   const double angle0 = at.hub_pose[4];
   const detail::SlipRun run = detail::run_slip_program(
