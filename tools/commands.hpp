@@ -1,16 +1,45 @@
 #pragma once
 /// \file
 /// Subcommands of the fetire program that live in their own translation units. The
-/// command structs are plain settings, free of fetire headers, so that fetire.cpp parses
-/// options without including (and compiling) the element code a subcommand runs; each
-/// run_* function is defined in tools/fetire_<name>.cpp and compiles in parallel.
+/// command structs are plain settings (with the library's plain option structs,
+/// rig/options.hpp), so that fetire.cpp parses options without including (and compiling) the
+/// element code a subcommand runs; each run_* function is defined in
+/// tools/fetire_<name>.cpp and compiles in parallel.
 
 #include <cstddef>
 #include <limits>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "fetire/rig/options.hpp"  // plain settings: SeriesOptions, HubCoupling
+
 namespace fetire::cli {
+
+/// A number as --help shows a default (6 significant digits: "0.0005", "6").
+inline std::string number_text(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+/// Numbers as a comma-separated list flag takes them ("2,3,4").
+inline std::string numbers_text(const std::vector<double>& values) {
+  std::string out;
+  for (std::size_t i = 0; i < values.size(); ++i) out += (i > 0 ? "," : "") + number_text(values[i]);
+  return out;
+}
+
+/// `fetire info`: prints the tire file's mesh, DOF, masses and the section properties of
+/// every material zone; writes the mesh to `vtu_file` as a ParaView file unless it is empty.
+/// \return 0  \throws fetire::Error for a bad tire file
+int run_info(const std::string& tire_file, const std::string& vtu_file);
+
+/// `fetire shell`: runs a shell problem file (docs/shell-problem-format.md) and writes the
+/// result JSON to `out_file` with a summary to stdout, or the JSON to stdout when it is empty.
+/// \return 0  \throws fetire::Error for a bad problem file
+int run_shell(const std::string& problem_file, const std::string& out_file);
 
 /// `fetire bounce`: the bounce test (fetire/rig/bounce_test.hpp, 33.3.13.3).
 struct BounceCommand {
@@ -33,35 +62,19 @@ struct BounceCommand {
 int run_bounce(const BounceCommand& command);
 
 /// `fetire rig`: the automatic test series of the rig (fetire/rig/series.hpp, 33.3.14). The
-/// defaults are rig::SeriesOptions' (fetire_rig.cpp checks that they agree); the units are
-/// the command line's (kN, %, deg, mm), converted to SI by run_rig.
+/// series' settings are rig::SeriesOptions itself with its defaults (one home): fetire.cpp's
+/// flags write into `series` in the command line's units (kN, %, deg, mm) and show its
+/// defaults. What only the command has (mesh, threads, output, the overrides of the tire
+/// file's settings) sits beside it.
 struct RigCommand {
   std::string tire_file;
-  std::vector<double> loads_kN{2.0, 3.0, 4.0};  ///< ascending, kN
-  double speed = 4.0;                 ///< V of the rolling tests, m/s
-  double sx_max = 10.0;               ///< largest s_x, %
-  double sx_step = 2.0;               ///< s_x step, %
-  double alpha_max = 8.0;             ///< largest slip angle, deg
-  double alpha_step = 1.0;            ///< slip angle step, deg
-  double transition_time = 0.1;       ///< T_t of both slip programs, s
-  double hold_time_x = 0.3;           ///< T_cx, s
-  double hold_time_y = 0.3;           ///< T_cy, s
-  double averaging_time = 0.1;        ///< T_a of both slip programs and of free rolling, s
-  double free_rolling_time = 0.25;    ///< s
-  double settle_time = 0.1;           ///< rolling at zero slip before each slip program, s
-  bool standing_turn = true;
-  double turn_angle = 6.0;            ///< deg
-  double turn_time = 0.3;             ///< duration of the turn, s
-  double turn_hold_time = 0.05;       ///< held at the angle afterwards, s
-  double shift = 1.0;                 ///< hub shift of Kx, Ky, mm
-  double yaw = 0.5;                   ///< hub turn of Kaz, deg
-  double load_step = 0.05;            ///< relative load change of Kz
-  double step = 5e-4;                 ///< generalized-alpha step, s
-  double rho_infinity = 0.8;          ///< generalized-alpha spectral radius at infinite step
-  int keep_steps = 10;                ///< a factorisation is kept up to this many steps
-  double local_correction = 0.0;      ///< generalized-alpha's local correction threshold (0: off)
-  double rotational_weight = -1.0;    ///< accuracy weight for rotational DOFs (-1: the tire file's, 33.3.4)
-  int symmetry_cache = -1;            ///< Newton matrices kept by the wheel's phase (-1: the rig's default; 0: off)
+  rig::SeriesOptions series;          ///< SI, rig::SeriesOptions' defaults
+  /// --rotational-weight: the accuracy weight for rotational DOFs; none: the tire file's
+  /// fe_options (rig/fe_integrator.hpp).
+  std::optional<double> rotational_weight;
+  /// --symmetry-cache: Newton matrices kept by the wheel's phase; none: SeriesOptions', or 0
+  /// with --local-correction (the two ways of reusing a Newton matrix exclude each other).
+  std::optional<int> symmetry_cache;
   std::size_t segments = 0;           ///< n_s; 0 keeps the tire file's
   std::size_t sections = 0;           ///< n_alpha; 0 keeps the tire file's
   unsigned threads = 0;               ///< 0: all cores
@@ -72,15 +85,13 @@ struct RigCommand {
   /// longitudinal, turn (e.g. "3:lateral"); empty: none.
   std::string paraview;
   int paraview_every = 10;            ///< every this many accepted steps
-  /// The bushing between hub and rim (33.3.1.3, rig::HubCoupling, whose defaults these are):
-  /// off, the rim is the hub. Vectors along (about) the hub's x, y, z.
+  /// The bushing between hub and rim (33.3.1.3): off, the rim is the hub; --hub-coupling or
+  /// any --hub-* flag turns it on with `coupling`, rig::HubCoupling's defaults.
   bool hub_coupling = false;
-  double hub_mass = 1.0;                                  ///< kg
-  std::vector<double> hub_inertia{0.01, 0.01, 0.01};      ///< kg m^2
-  std::vector<double> hub_stiffness{1e7, 1e7, 1e7};       ///< N/m
-  std::vector<double> hub_damping{1e3, 1e3, 1e3};         ///< N s/m
-  std::vector<double> hub_rotational_stiffness{1e6, 1e6, 1e6};  ///< N m/rad
-  std::vector<double> hub_rotational_damping{1e2, 1e2, 1e2};    ///< N m s/rad
+  rig::HubCoupling coupling;
+  /// Flags whose values could not be taken while parsing (a vector of two numbers where three
+  /// are needed): run_rig refuses the first, so that bad input exits 1.
+  std::vector<std::string> flag_errors;
 };
 
 /// Runs the series, rewriting OUT/rig.json after every finished load, then writes the CSVs

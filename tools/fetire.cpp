@@ -41,149 +41,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <iomanip>
 #include <iostream>
+#include <numbers>
 #include <string>
-#include <type_traits>
-#include <variant>
+#include <vector>
 
-#include "fetire/element/corotational.hpp"
-#include "fetire/element/craig_bampton.hpp"
-#include "fetire/io/shell_problem.hpp"
-#include "fetire/io/tire_file.hpp"
-#include "fetire/io/vtk.hpp"
-#include "fetire/material/laminate.hpp"
-#include "fetire/material/zone_material.hpp"
-#include "fetire/tire/shell_properties.hpp"
+#include "fetire/core/error.hpp"
 
 #include "commands.hpp"
-
-namespace {
-
-void print_matrix(std::ostream& out, const std::string& name, const std::string& unit, const Eigen::MatrixXd& m) {
-  out << "    " << name << " [" << unit << "]\n";
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    out << "      ";
-    for (Eigen::Index j = 0; j < m.cols(); ++j) out << std::setw(13) << std::scientific << std::setprecision(4) << m(i, j);
-    out << '\n';
-  }
-  out << std::defaultfloat;
-}
-
-int run_info(const std::string& tire_file, const std::string& vtu_file) {
-  using namespace fetire;
-  const TireDescription tire = io::read_tire_file(tire_file);
-  const mesh::TireMesh mesh = tire_mesh(tire);
-  const auto laminates = zone_laminates(tire);
-  const auto masses = zone_masses(mesh, laminates);
-  std::cout << std::setprecision(6);
-
-  std::cout << "tire: " << tire.name << "\n  file: " << tire_file << "\n"
-            << "  inflation pressure: " << tire.inflation_pressure / 1e5 << " bar\n"
-            << "  overall diameter: " << tire.tread.overall_diameter * 1e3 << " mm\n\n";
-
-  double shortest = 1e300, longest = 0.0;
-  for (std::size_t j = 0; j < mesh.segment_count; ++j) {
-    const double length = (mesh.profile.points[j + 1] - mesh.profile.points[j]).norm();
-    shortest = std::min(shortest, length);
-    longest = std::max(longest, length);
-  }
-  std::size_t fixed = 0;
-  for (std::size_t n = 0; n < mesh.node_count(); ++n) fixed += mesh.is_fixed(n) ? 1 : 0;
-  std::cout << "mesh (33.2.4):\n"
-            << "  profile segments n_s = " << mesh.segment_count << ", sections n_alpha = " << mesh.section_count << "\n"
-            << "  nodes: " << mesh.node_count() << " (" << mesh.node_count() - fixed << " free, " << fixed
-            << " bead nodes fixed to the rim)\n"
-            << "  elements: " << mesh.element_count() << " flat isosceles trapezoids\n"
-            << "  coordinates (DOF): " << mesh.coordinate_count << " = 6 (n_s - 1) n_alpha + 6, rim coordinates "
-            << mesh.rim_first_coordinate << ".." << mesh.coordinate_count - 1 << " last\n"
-            << "  profile length: " << mesh::polyline_length(mesh.profile.points) * 1e3 << " mm, segments "
-            << shortest * 1e3 << " to " << longest * 1e3 << " mm\n"
-            << "  shell area: " << mesh_area(mesh) << " m^2 (surface of revolution "
-            << mesh::revolved_area(mesh.profile.points) << " m^2)\n\n";
-
-  const double shell = shell_mass(mesh, laminates);
-  std::cout << "masses:\n";
-  for (std::size_t z = 0; z < tire.zones.size(); ++z)
-    std::cout << "  zone " << std::left << std::setw(10) << tire.zones[z].name << std::right << masses[z] << " kg ("
-              << laminates[z].mass_per_area << " kg/m^2)\n";
-  std::cout << "  tire (shell): " << shell << " kg\n  rim: " << tire.rim.mass << " kg\n"
-            << "  wheel: " << shell + tire.rim.mass << " kg\n\n";
-
-  std::cout << "material zones: A, B, D about the reference surface (Voigt xx, yy, xy; x circumferential, "
-               "y along the profile)\n";
-  for (std::size_t z = 0; z < tire.zones.size(); ++z) {
-    const auto& zone = tire.zones[z];
-    const auto& l = laminates[z];
-    if (const auto* stack = std::get_if<material::LayerStack>(&zone.material)) {
-      std::cout << "  zone " << zone.name << ": " << stack->layers.size() << " layers, thickness " << l.thickness * 1e3
-                << " mm, reference " << stack->reference_from_inner_face * 1e3 << " mm from the inner face\n";
-      for (const auto& layer : stack->layers) std::cout << "    - " << material::layer_name(layer) << ", "
-                                                        << material::layer_thickness(layer) * 1e3 << " mm\n";
-    } else {
-      std::cout << "  zone " << zone.name << ": given section stiffness, thickness " << l.thickness * 1e3 << " mm\n";
-    }
-    print_matrix(std::cout, "A", "N/m", l.A);
-    print_matrix(std::cout, "B", "N", l.B);
-    print_matrix(std::cout, "D", "N m", l.D);
-    print_matrix(std::cout, "transverse shear", "N/m", l.transverse_shear);
-    std::cout << "    mass " << l.mass_per_area << " kg/m^2, first moment " << l.first_mass_moment_per_area
-              << " kg/m, rotary inertia " << l.rotary_inertia_per_area << " kg\n";
-  }
-
-  if (!vtu_file.empty()) {
-    io::write_vtu(vtu_file, mesh);
-    std::cout << "\nParaView file of the mesh: " << vtu_file << "\n";
-  }
-  return 0;
-}
-
-int run_shell(const std::string& problem_file, const std::string& out_file) {
-  using namespace fetire;
-  const io::ShellProblem problem = io::read_shell_problem(problem_file);
-  const auto progress = [](const shell::LoadIncrement& s) {
-    std::cerr << "fetire shell: load factor " << s.load_factor << ": converged in " << s.iterations
-              << " Newton iterations, residual " << s.residual_norm << '\n';
-  };
-  const nlohmann::json result = problem.element == element::CorotationalTrapezoid::name
-                                    ? io::run_shell_problem<element::CorotationalTrapezoid>(problem, progress)
-                                    : io::run_shell_problem<element::CraigBamptonTrapezoid>(problem, progress);
-  if (out_file.empty()) {
-    std::cout << result.dump(2) << '\n';
-    return 0;
-  }
-  io::write_json_file(out_file, result);
-  std::cout << std::setprecision(6) << "shell problem: " << problem_file << "\n  element: " << problem.element
-            << "\n  nodes: " << result["nodes"].get<std::size_t>() << ", elements: " << result["elements"].get<std::size_t>()
-            << ", free coordinates: " << result["free_coordinates"].get<long long>()
-            << "\n  analysis: " << io::analysis_name(problem.analysis) << '\n';
-  if (result.contains("frequencies_hz")) {
-    std::cout << "  natural frequencies [Hz]:";
-    for (const auto& f : result["frequencies_hz"]) std::cout << ' ' << f.get<double>();
-    std::cout << '\n';
-  }
-  if (result.contains("displacements")) {
-    double largest = 0.0;
-    std::size_t node = 0;
-    const auto& u = result["displacements"];
-    for (std::size_t n = 0; n < u.size(); ++n) {
-      const double norm = std::hypot(u[n][0].get<double>(), u[n][1].get<double>(), u[n][2].get<double>());
-      if (norm > largest) {
-        largest = norm;
-        node = n;
-      }
-    }
-    std::cout << "  largest displacement: " << largest << " m at node " << node << '\n';
-  }
-  if (result.contains("increments")) std::cout << "  load increments: " << result["increments"].size() << '\n';
-  std::cout << "  result: " << out_file << '\n';
-  return 0;
-}
-
-} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"fetire: finite-element tire dynamics"};
@@ -225,61 +90,75 @@ int main(int argc, char** argv) {
   bounce->add_flag_callback("--no-plots", [&] { bounce_command.plots = false; },
                             "do not run tools/plot-bounce.py for the PNG");
 
+  // The rig's flags write into rig_command.series (rig::SeriesOptions, the one home of the
+  // defaults) in the command line's units and show its defaults.
   fetire::cli::RigCommand rig_command;
+  fetire::rig::SeriesOptions& series = rig_command.series;
   auto* rig = app.add_subcommand("rig", "The rig's automatic test series (33.3.14): static tests, free rolling, "
                                         "Fx (s_x), Fy and Mz (alpha), standing turn per load (rig.json, CSV tables, "
                                         "PNG plots in --out DIR)");
+  constexpr double degree = std::numbers::pi / 180.0;
+  // A flag of a number in the command line's unit: each target becomes value * scale; the
+  // default shown is the first target's.
+  const auto number_flag = [&](const char* name, std::vector<double*> targets, double scale, const std::string& what) {
+    return rig->add_option_function<double>(
+                  name, [targets, scale](double value) { for (double* t : targets) *t = value * scale; }, what)
+        ->default_str(fetire::cli::number_text(*targets.front() / scale));
+  };
   rig->add_option("tire", rig_command.tire_file, "tire file (JSON)")->required();
-  rig->add_option("--loads", rig_command.loads_kN, "the list of loads, kN, ascending, comma separated (2,3,4,5)")
+  std::vector<double> default_loads_kN;
+  for (const double load : series.loads) default_loads_kN.push_back(1e-3 * load);
+  rig->add_option_function<std::vector<double>>(
+         "--loads",
+         [&series](const std::vector<double>& kN) {
+           series.loads.clear();
+           for (const double load : kN) series.loads.push_back(1e3 * load);
+         },
+         "the list of loads, kN, ascending, comma separated (2,3,4,5)")
       ->delimiter(',')
-      ->capture_default_str();
-  rig->add_option("--speed", rig_command.speed, "road speed V of the rolling tests, m/s")->capture_default_str();
-  rig->add_option("--sx-max", rig_command.sx_max, "largest longitudinal slip s_x of Fx (s_x), %")->capture_default_str();
-  rig->add_option("--sx-step", rig_command.sx_step, "s_x step, %")->capture_default_str();
-  rig->add_option("--alpha-max", rig_command.alpha_max, "largest slip angle of Fy, Mz (alpha), deg")
-      ->capture_default_str();
-  rig->add_option("--alpha-step", rig_command.alpha_step, "slip angle step, deg")->capture_default_str();
-  rig->add_option("--transition-time", rig_command.transition_time, "T_t: time from one slip level to the next, s "
-                                                                    "(both programs)")
-      ->capture_default_str();
-  rig->add_option("--hold-time-x", rig_command.hold_time_x, "T_cx: time each s_x level is held, s")
-      ->capture_default_str();
-  rig->add_option("--hold-time-y", rig_command.hold_time_y, "T_cy: time each slip angle is held, s")
-      ->capture_default_str();
-  rig->add_option("--averaging-time", rig_command.averaging_time, "T_a: the means are taken over the last T_a of "
-                                                                  "each hold and of free rolling, s")
-      ->capture_default_str();
-  rig->add_option("--free-rolling-time", rig_command.free_rolling_time, "free rolling time (r_e0), s")
-      ->capture_default_str();
-  rig->add_option("--settle-time", rig_command.settle_time, "rolling at zero slip before each slip program, s")
-      ->capture_default_str();
-  rig->add_flag_callback("--no-standing-turn", [&] { rig_command.standing_turn = false; },
+      ->default_str(fetire::cli::numbers_text(default_loads_kN));
+  number_flag("--speed", {&series.speed}, 1.0, "road speed V of the rolling tests, m/s");
+  number_flag("--sx-max", {&series.longitudinal.max}, 1.0, "largest longitudinal slip s_x of Fx (s_x), %");
+  number_flag("--sx-step", {&series.longitudinal.step}, 1.0, "s_x step, %");
+  number_flag("--alpha-max", {&series.lateral.max}, 1.0, "largest slip angle of Fy, Mz (alpha), deg");
+  number_flag("--alpha-step", {&series.lateral.step}, 1.0, "slip angle step, deg");
+  number_flag("--transition-time", {&series.longitudinal.transition_time, &series.lateral.transition_time}, 1.0,
+              "T_t: time from one slip level to the next, s (both programs)");
+  number_flag("--hold-time-x", {&series.longitudinal.hold_time}, 1.0, "T_cx: time each s_x level is held, s");
+  number_flag("--hold-time-y", {&series.lateral.hold_time}, 1.0, "T_cy: time each slip angle is held, s");
+  number_flag("--averaging-time",
+              {&series.longitudinal.averaging_window, &series.lateral.averaging_window, &series.free_rolling_window},
+              1.0, "T_a: the means are taken over the last T_a of each hold and of free rolling, s");
+  number_flag("--free-rolling-time", {&series.free_rolling_time}, 1.0, "free rolling time (r_e0), s");
+  number_flag("--settle-time", {&series.settle_time}, 1.0, "rolling at zero slip before each slip program, s");
+  rig->add_flag_callback("--no-standing-turn", [&] { series.standing_turn = false; },
                          "skip the standing wheel's turn (Mz,max)");
-  rig->add_option("--turn-angle", rig_command.turn_angle, "standing turn: yaw angle, deg")->capture_default_str();
-  rig->add_option("--turn-time", rig_command.turn_time, "standing turn: duration of the turn, s")->capture_default_str();
-  rig->add_option("--turn-hold-time", rig_command.turn_hold_time, "standing turn: held at the angle afterwards, s")
-      ->capture_default_str();
-  rig->add_option("--shift", rig_command.shift, "hub shift of the stiffnesses Kx and Ky, mm")->capture_default_str();
-  rig->add_option("--yaw", rig_command.yaw, "hub turn of the yaw stiffness Kaz, deg")->capture_default_str();
-  rig->add_option("--load-step", rig_command.load_step, "relative load change of Kz")->capture_default_str();
-  rig->add_option("--step", rig_command.step, "generalized-alpha time step of the rolling tests and the turn, s")
-      ->capture_default_str();
-  rig->add_option("--rho-infinity", rig_command.rho_infinity, "generalized-alpha spectral radius at infinite step")
-      ->capture_default_str();
-  rig->add_option("--keep-steps", rig_command.keep_steps, "a Newton factorisation is kept up to this many steps")
+  number_flag("--turn-angle", {&series.turn.angle}, degree, "standing turn: yaw angle, deg");
+  number_flag("--turn-time", {&series.turn.duration}, 1.0, "standing turn: duration of the turn, s");
+  number_flag("--turn-hold-time", {&series.turn.hold_time}, 1.0, "standing turn: held at the angle afterwards, s");
+  number_flag("--shift", {&series.statics.shift}, 1e-3, "hub shift of the stiffnesses Kx and Ky, mm");
+  number_flag("--yaw", {&series.statics.yaw}, degree, "hub turn of the yaw stiffness Kaz, deg");
+  number_flag("--load-step", {&series.statics.load_step}, 1.0, "relative load change of Kz");
+  number_flag("--step", {&series.integrator.step}, 1.0,
+              "generalized-alpha time step of the rolling tests and the turn, s");
+  number_flag("--rho-infinity", {&series.integrator.rho_infinity}, 1.0,
+              "generalized-alpha spectral radius at infinite step");
+  rig->add_option("--keep-steps", series.integrator.keep_decomposition_steps,
+                  "a Newton factorisation is kept up to this many steps")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
-  rig->add_option("--local-correction", rig_command.local_correction,
-                  "generalized-alpha: correct a kept Newton matrix near the road where it changed by more than this "
-                  "fraction of its diagonal (0: off)")
-      ->capture_default_str();
-  rig->add_option("--rotational-weight", rig_command.rotational_weight,
-                  "accuracy weight of the node angles in the integrator's norms, [0.01, 1] (33.3.4; default: the tire "
-                  "file's fe_options.rotational_accuracy_weight)")
+  number_flag("--local-correction", {&series.integrator.local_correction_threshold}, 1.0,
+              "generalized-alpha: correct a kept Newton matrix near the road where it changed by more than this "
+              "fraction of its diagonal (0: off)");
+  rig->add_option_function<double>(
+         "--rotational-weight", [&rig_command](double weight) { rig_command.rotational_weight = weight; },
+         "accuracy weight of the node angles in the integrator's norms, [0.01, 1] (33.3.4; default: the tire "
+         "file's fe_options.rotational_accuracy_weight)")
       ->check(CLI::Range(0.01, 1.0));
-  rig->add_option("--symmetry-cache", rig_command.symmetry_cache,
-                  "generalized-alpha: Newton matrices kept by the wheel's phase and reused turned by whole sections "
-                  "(default: 8, or 0 with --local-correction; 0: off)")
+  rig->add_option_function<int>(
+         "--symmetry-cache", [&rig_command](int size) { rig_command.symmetry_cache = size; },
+         "generalized-alpha: Newton matrices kept by the wheel's phase and reused turned by whole sections "
+         "(default: " + std::to_string(series.integrator.symmetry_cache_size) + ", or 0 with --local-correction; 0: off)")
       ->check(CLI::Range(0, 64));
   rig->add_option("--n-s", rig_command.segments, "profile segments n_s (default: the tire file's)")
       ->check(CLI::Range(1, 10000));
@@ -303,21 +182,38 @@ int main(int argc, char** argv) {
                 "couple the rim to the hub through a 6-DOF bushing (33.3.1.3); R0, the deflection and the "
                 "stiffnesses are then measured at the hub (tire and bushing in series). Any --hub-* option turns "
                 "it on");
-  const auto hub_option = [&](const char* name, auto& value, const char* what) {
-    CLI::Option* option = rig->add_option(name, value, what)->capture_default_str()->each(
-        [&](const std::string&) { rig_command.hub_coupling = true; });
-    if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, double>) option->delimiter(',');
+  fetire::rig::HubCoupling& coupling = rig_command.coupling;
+  rig->add_option_function<double>(
+         "--hub-mass",
+         [&rig_command](double mass) {
+           rig_command.coupling.hub_mass = mass;
+           rig_command.hub_coupling = true;
+         },
+         "hub coupling: mass of the hub body, kg")
+      ->default_str(fetire::cli::number_text(coupling.hub_mass));
+  // A bushing vector X,Y,Z along (about) the hub's axes.
+  const auto hub_vector = [&](const char* name, fetire::Vector3& target, const char* what) {
+    rig->add_option_function<std::vector<double>>(
+           name,
+           [&rig_command, &target, name](const std::vector<double>& v) {
+             rig_command.hub_coupling = true;
+             if (v.size() == 3) target = fetire::Vector3(v[0], v[1], v[2]);
+             else rig_command.flag_errors.push_back(std::string(name) + ": " + std::to_string(v.size()) +
+                                                    " values: expected three values X,Y,Z (comma separated)");
+           },
+           what)
+        ->delimiter(',')
+        ->default_str(fetire::cli::numbers_text({target[0], target[1], target[2]}));
   };
-  hub_option("--hub-mass", rig_command.hub_mass, "hub coupling: mass of the hub body, kg");
-  hub_option("--hub-inertia", rig_command.hub_inertia, "hub coupling: principal moments of inertia of the hub, X,Y,Z, "
-                                                       "kg m^2");
-  hub_option("--hub-stiffness", rig_command.hub_stiffness, "hub coupling: bushing stiffness along the hub's axes, "
-                                                           "X,Y,Z, N/m");
-  hub_option("--hub-damping", rig_command.hub_damping, "hub coupling: bushing damping along the hub's axes, X,Y,Z, "
-                                                       "N s/m");
-  hub_option("--hub-rotational-stiffness", rig_command.hub_rotational_stiffness,
+  hub_vector("--hub-inertia", coupling.hub_inertia, "hub coupling: principal moments of inertia of the hub, X,Y,Z, "
+                                                    "kg m^2");
+  hub_vector("--hub-stiffness", coupling.translational_stiffness, "hub coupling: bushing stiffness along the hub's "
+                                                                  "axes, X,Y,Z, N/m");
+  hub_vector("--hub-damping", coupling.translational_damping, "hub coupling: bushing damping along the hub's axes, "
+                                                              "X,Y,Z, N s/m");
+  hub_vector("--hub-rotational-stiffness", coupling.rotational_stiffness,
              "hub coupling: bushing stiffness about the hub's axes, X,Y,Z, N m/rad");
-  hub_option("--hub-rotational-damping", rig_command.hub_rotational_damping,
+  hub_vector("--hub-rotational-damping", coupling.rotational_damping,
              "hub coupling: bushing damping about the hub's axes, X,Y,Z, N m s/rad");
 
   // The model file is not checked with CLI::ExistingFile and --load is not required() by CLI11:
@@ -363,8 +259,8 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (info->parsed()) return run_info(tire_file, vtu_file);
-    if (shell->parsed()) return run_shell(problem_file, out_file);
+    if (info->parsed()) return fetire::cli::run_info(tire_file, vtu_file);
+    if (shell->parsed()) return fetire::cli::run_shell(problem_file, out_file);
     if (bounce->parsed()) return fetire::cli::run_bounce(bounce_command);
     if (rig->parsed()) return fetire::cli::run_rig(rig_command);
     if (massless->parsed()) return fetire::cli::run_massless(massless_command);

@@ -18,6 +18,7 @@
 
 #include "fetire/io/tire_file.hpp"
 #include "fetire/rig/bounce_test.hpp"
+#include "fetire/rig/fe_integrator.hpp"
 
 
 namespace fetire::cli {
@@ -84,8 +85,7 @@ int run_bounce(const BounceCommand& command) {
   options.segments = command.segments;
   options.sections = command.sections;
   options.threads = command.threads;
-  // The manual's accuracy weight for rotational DOFs is a setting of the FE tire (33.3.4).
-  options.integrator.rotational_accuracy_weight = tire.fe_options.rotational_accuracy_weight;
+  options.integrator = rig::with_fe_options(options.integrator, tire.fe_options);
   // One updating line on stderr, redrawn at most every 0.5 s so that a captured log stays short.
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();

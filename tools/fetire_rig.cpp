@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +34,7 @@
 #include "fetire/io/rig_result_file.hpp"
 #include "fetire/io/tire_file.hpp"
 #include "fetire/io/vtk.hpp"
+#include "fetire/rig/fe_integrator.hpp"
 #include "fetire/rig/series.hpp"
 
 
@@ -77,33 +77,15 @@ private:
 
 // ---- settings ---------------------------------------------------------------------------------
 
-/// The series' settings of the command, in SI; `fe` the tire file's finite-element options.
+/// The series' settings of the command, in SI: its SeriesOptions with the tire file's
+/// finite-element options (rig/fe_integrator.hpp) and then the command's overrides.
 rig::SeriesOptions series_options(const RigCommand& c, const FeOptions& fe) {
-  rig::SeriesOptions o;
-  o.loads.clear();
-  for (const double kN : c.loads_kN) o.loads.push_back(1e3 * kN);
-  o.speed = c.speed;
-  o.longitudinal = {c.sx_max, c.sx_step, c.transition_time, c.hold_time_x, c.averaging_time, 0.0};
-  o.lateral = {c.alpha_max, c.alpha_step, c.transition_time, c.hold_time_y, c.averaging_time, 0.0};
-  o.free_rolling_time = c.free_rolling_time;
-  o.free_rolling_window = c.averaging_time;
-  o.settle_time = c.settle_time;
-  o.standing_turn = c.standing_turn;
-  o.turn.angle = c.turn_angle * degree;
-  o.turn.duration = c.turn_time;
-  o.turn.hold_time = c.turn_hold_time;
-  o.statics.shift = 1e-3 * c.shift;
-  o.statics.yaw = c.yaw * degree;
-  o.statics.load_step = c.load_step;
-  o.integrator.step = c.step;
-  o.integrator.rho_infinity = c.rho_infinity;
-  o.integrator.keep_decomposition_steps = c.keep_steps;
-  o.integrator.local_correction_threshold = c.local_correction;
-  // The manual's accuracy weight for rotational DOFs is a setting of the FE tire (33.3.4).
-  o.integrator.rotational_accuracy_weight = c.rotational_weight > 0.0 ? c.rotational_weight : fe.rotational_accuracy_weight;
+  rig::SeriesOptions o = c.series;
+  o.integrator = rig::with_fe_options(o.integrator, fe);
+  if (c.rotational_weight) o.integrator.rotational_accuracy_weight = *c.rotational_weight;
   // The two ways of reusing a Newton matrix exclude each other: the local correction wins.
-  o.integrator.symmetry_cache_size =
-      c.symmetry_cache >= 0 ? c.symmetry_cache : (c.local_correction > 0.0 ? 0 : o.integrator.symmetry_cache_size);
+  if (c.symmetry_cache) o.integrator.symmetry_cache_size = *c.symmetry_cache;
+  else if (o.integrator.local_correction_threshold > 0.0) o.integrator.symmetry_cache_size = 0;
   o.turn.integrator = o.integrator;
   return o;
 }
@@ -111,23 +93,14 @@ rig::SeriesOptions series_options(const RigCommand& c, const FeOptions& fe) {
 /// The hub coupling of the command (--hub-coupling and --hub-*), or none.
 std::optional<rig::HubCoupling> hub_coupling(const RigCommand& c) {
   if (!c.hub_coupling) return std::nullopt;
-  const auto triple = [](const std::vector<double>& v, const char* flag) {
-    require_argument(v.size() == 3, flag, static_cast<double>(v.size()), "three values X,Y,Z (comma separated)");
-    return Vector3(v[0], v[1], v[2]);
-  };
-  rig::HubCoupling coupling;
-  coupling.hub_mass = c.hub_mass;
-  coupling.hub_inertia = triple(c.hub_inertia, "--hub-inertia [values]");
-  coupling.translational_stiffness = triple(c.hub_stiffness, "--hub-stiffness [values]");
-  coupling.translational_damping = triple(c.hub_damping, "--hub-damping [values]");
-  coupling.rotational_stiffness = triple(c.hub_rotational_stiffness, "--hub-rotational-stiffness [values]");
-  coupling.rotational_damping = triple(c.hub_rotational_damping, "--hub-rotational-damping [values]");
+  const rig::HubCoupling& coupling = c.coupling;
   const auto check = [](const Vector3& v, const char* flag, bool zero_allowed) {
     for (int i = 0; i < 3; ++i)
       require_argument(std::isfinite(v[i]) && (zero_allowed ? v[i] >= 0.0 : v[i] > 0.0), flag, v[i],
                        zero_allowed ? ">= 0" : "> 0");
   };
-  require_argument(std::isfinite(c.hub_mass) && c.hub_mass > 0.0, "--hub-mass [kg]", c.hub_mass, "> 0");
+  require_argument(std::isfinite(coupling.hub_mass) && coupling.hub_mass > 0.0, "--hub-mass [kg]", coupling.hub_mass,
+                   "> 0");
   check(coupling.hub_inertia, "--hub-inertia [kg m^2]", false);
   check(coupling.translational_stiffness, "--hub-stiffness [N/m]", false);
   check(coupling.translational_damping, "--hub-damping [N s/m]", true);
@@ -136,72 +109,47 @@ std::optional<rig::HubCoupling> hub_coupling(const RigCommand& c) {
   return coupling;
 }
 
-/// RigCommand's defaults (commands.hpp, free of fetire headers) are SeriesOptions' own, and
-/// its hub coupling's are rig::HubCoupling's.
-[[maybe_unused]] bool defaults_agree() {
-  RigCommand with_coupling;
-  with_coupling.hub_coupling = true;
-  const rig::HubCoupling c = *hub_coupling(with_coupling), d{};
-  if (c.hub_mass != d.hub_mass || c.hub_inertia != d.hub_inertia || c.translational_stiffness != d.translational_stiffness ||
-      c.translational_damping != d.translational_damping || c.rotational_stiffness != d.rotational_stiffness ||
-      c.rotational_damping != d.rotational_damping)
-    return false;
-  const rig::SeriesOptions a = series_options(RigCommand{}, FeOptions{}), b{};
-  const auto same_program = [](const rig::SlipProgram& x, const rig::SlipProgram& y) {
-    return x.max == y.max && x.step == y.step && x.transition_time == y.transition_time &&
-           x.hold_time == y.hold_time && x.averaging_window == y.averaging_window;
-  };
-  const auto close = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::abs(y); };
-  return a.loads == b.loads && a.speed == b.speed && same_program(a.longitudinal, b.longitudinal) &&
-         same_program(a.lateral, b.lateral) && a.free_rolling_time == b.free_rolling_time &&
-         a.free_rolling_window == b.free_rolling_window && a.settle_time == b.settle_time &&
-         a.standing_turn == b.standing_turn && close(a.turn.angle, b.turn.angle) && a.turn.duration == b.turn.duration &&
-         a.turn.hold_time == b.turn.hold_time && close(a.statics.shift, b.statics.shift) &&
-         close(a.statics.yaw, b.statics.yaw) && a.statics.load_step == b.statics.load_step &&
-         a.integrator.step == b.integrator.step && a.integrator.rho_infinity == b.integrator.rho_infinity &&
-         a.integrator.keep_decomposition_steps == b.integrator.keep_decomposition_steps &&
-         a.integrator.local_correction_threshold == b.integrator.local_correction_threshold &&
-         a.integrator.symmetry_cache_size == b.integrator.symmetry_cache_size &&
-         a.integrator.rotational_accuracy_weight == b.integrator.rotational_accuracy_weight &&
-         a.turn.integrator.step == b.turn.integrator.step;
-}
-
 /// Checks the settings the series checks only when it reaches them (the static tests', the
-/// turn's, the integrator's), before minutes of work.
+/// turn's, the integrator's), before minutes of work; in the command line's units and names.
 void check_command(const RigCommand& c) {
-  require_argument(!c.loads_kN.empty(), "--loads [kN]", 0, "at least one load");
-  for (std::size_t i = 0; i < c.loads_kN.size(); ++i)
-    require_argument(std::isfinite(c.loads_kN[i]) && c.loads_kN[i] > 0.0 && (i == 0 || c.loads_kN[i] > c.loads_kN[i - 1]),
-                     "--loads [kN], load " + std::to_string(i + 1), c.loads_kN[i], "ascending loads > 0");
-  require_argument(std::isfinite(c.speed) && c.speed > 0.0, "--speed [m/s]", c.speed, "> 0");
-  require_argument(std::isfinite(c.sx_max) && c.sx_max > 0.0 && c.sx_max < 100.0, "--sx-max [%]", c.sx_max,
-                   "in (0, 100)");
-  require_argument(c.sx_step > 0.0 && c.sx_step <= c.sx_max, "--sx-step [%]", c.sx_step, "in (0, --sx-max]");
-  require_argument(std::isfinite(c.alpha_max) && c.alpha_max > 0.0 && c.alpha_max < 90.0, "--alpha-max [deg]",
-                   c.alpha_max, "in (0, 90)");
-  require_argument(c.alpha_step > 0.0 && c.alpha_step <= c.alpha_max, "--alpha-step [deg]", c.alpha_step,
-                   "in (0, --alpha-max]");
-  require_argument(c.transition_time > 0.0, "--transition-time [s]", c.transition_time, "> 0");
-  require_argument(c.hold_time_x > 0.0, "--hold-time-x [s]", c.hold_time_x, "> 0");
-  require_argument(c.hold_time_y > 0.0, "--hold-time-y [s]", c.hold_time_y, "> 0");
-  require_argument(c.averaging_time > 0.0 && c.averaging_time <= std::min(c.hold_time_x, c.hold_time_y),
-                   "--averaging-time [s]", c.averaging_time, "in (0, min(--hold-time-x, --hold-time-y)]");
-  require_argument(c.free_rolling_time > 0.0, "--free-rolling-time [s]", c.free_rolling_time, "> 0");
-  require_argument(c.settle_time >= 0.0, "--settle-time [s]", c.settle_time, ">= 0");
+  if (!c.flag_errors.empty()) throw ArgumentError(c.flag_errors.front());
+  const rig::SeriesOptions& s = c.series;
+  const rig::SlipProgram &x = s.longitudinal, &y = s.lateral;
+  require_argument(!s.loads.empty(), "--loads [kN]", 0, "at least one load");
+  for (std::size_t i = 0; i < s.loads.size(); ++i)
+    require_argument(std::isfinite(s.loads[i]) && s.loads[i] > 0.0 && (i == 0 || s.loads[i] > s.loads[i - 1]),
+                     "--loads [kN], load " + std::to_string(i + 1), 1e-3 * s.loads[i], "ascending loads > 0");
+  require_argument(std::isfinite(s.speed) && s.speed > 0.0, "--speed [m/s]", s.speed, "> 0");
+  require_argument(std::isfinite(x.max) && x.max > 0.0 && x.max < 100.0, "--sx-max [%]", x.max, "in (0, 100)");
+  require_argument(x.step > 0.0 && x.step <= x.max, "--sx-step [%]", x.step, "in (0, --sx-max]");
+  require_argument(std::isfinite(y.max) && y.max > 0.0 && y.max < 90.0, "--alpha-max [deg]", y.max, "in (0, 90)");
+  require_argument(y.step > 0.0 && y.step <= y.max, "--alpha-step [deg]", y.step, "in (0, --alpha-max]");
+  for (const rig::SlipProgram* p : {&x, &y})
+    require_argument(p->transition_time > 0.0, "--transition-time [s]", p->transition_time, "> 0");
+  require_argument(x.hold_time > 0.0, "--hold-time-x [s]", x.hold_time, "> 0");
+  require_argument(y.hold_time > 0.0, "--hold-time-y [s]", y.hold_time, "> 0");
+  for (const rig::SlipProgram* p : {&x, &y})
+    require_argument(p->averaging_window > 0.0 && p->averaging_window <= std::min(x.hold_time, y.hold_time),
+                     "--averaging-time [s]", p->averaging_window, "in (0, min(--hold-time-x, --hold-time-y)]");
+  require_argument(s.free_rolling_time > 0.0, "--free-rolling-time [s]", s.free_rolling_time, "> 0");
+  require_argument(s.settle_time >= 0.0, "--settle-time [s]", s.settle_time, ">= 0");
   require_argument(c.paraview_every > 0, "--paraview-every", c.paraview_every, "> 0");
-  require_argument(c.averaging_time > 0.0 && c.averaging_time < c.free_rolling_time, "--averaging-time [s]",
-                   c.averaging_time, "in (0, --free-rolling-time = " + std::to_string(c.free_rolling_time) + " s)");
-  require_argument(c.shift > 0.0, "--shift [mm]", c.shift, "> 0");
-  require_argument(c.yaw > 0.0, "--yaw [deg]", c.yaw, "> 0");
-  require_argument(c.load_step > 0.0 && c.load_step < 0.5, "--load-step", c.load_step, "in (0, 0.5)");
-  require_argument(c.turn_angle > 0.0, "--turn-angle [deg]", c.turn_angle, "> 0");
-  require_argument(c.turn_time > 0.0, "--turn-time [s]", c.turn_time, "> 0");
-  require_argument(c.turn_hold_time >= 0.0, "--turn-hold-time [s]", c.turn_hold_time, ">= 0");
-  require_argument(std::isfinite(c.step) && c.step > 0.0, "--step [s]", c.step, "> 0");
-  require_argument(c.rho_infinity >= 0.0 && c.rho_infinity <= 1.0, "--rho-infinity", c.rho_infinity, "in [0, 1]");
-  require_argument(c.keep_steps >= 0, "--keep-steps", c.keep_steps, ">= 0");
-  require_argument(std::isfinite(c.local_correction) && c.local_correction >= 0.0, "--local-correction",
-                   c.local_correction, ">= 0 (0: off)");
+  require_argument(s.free_rolling_window > 0.0 && s.free_rolling_window < s.free_rolling_time, "--averaging-time [s]",
+                   s.free_rolling_window,
+                   "in (0, --free-rolling-time = " + std::to_string(s.free_rolling_time) + " s)");
+  require_argument(s.statics.shift > 0.0, "--shift [mm]", 1e3 * s.statics.shift, "> 0");
+  require_argument(s.statics.yaw > 0.0, "--yaw [deg]", s.statics.yaw / degree, "> 0");
+  require_argument(s.statics.load_step > 0.0 && s.statics.load_step < 0.5, "--load-step", s.statics.load_step,
+                   "in (0, 0.5)");
+  require_argument(s.turn.angle > 0.0, "--turn-angle [deg]", s.turn.angle / degree, "> 0");
+  require_argument(s.turn.duration > 0.0, "--turn-time [s]", s.turn.duration, "> 0");
+  require_argument(s.turn.hold_time >= 0.0, "--turn-hold-time [s]", s.turn.hold_time, ">= 0");
+  const integrate::GeneralizedAlphaOptions& g = s.integrator;
+  require_argument(std::isfinite(g.step) && g.step > 0.0, "--step [s]", g.step, "> 0");
+  require_argument(g.rho_infinity >= 0.0 && g.rho_infinity <= 1.0, "--rho-infinity", g.rho_infinity, "in [0, 1]");
+  require_argument(g.keep_decomposition_steps >= 0, "--keep-steps", g.keep_decomposition_steps, ">= 0");
+  require_argument(std::isfinite(g.local_correction_threshold) && g.local_correction_threshold >= 0.0,
+                   "--local-correction", g.local_correction_threshold, ">= 0 (0: off)");
 }
 
 /// The first setting in which a resumed file differs from the command, as a sentence; empty
@@ -390,7 +338,6 @@ ParaviewRequest parse_paraview(const std::string& text, const std::vector<double
 }
 
 int run_rig(const RigCommand& command) {
-  assert(defaults_agree());
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   check_command(command);

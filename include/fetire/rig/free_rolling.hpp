@@ -14,6 +14,7 @@
 #include "fetire/core/error.hpp"
 #include "fetire/integrate/generalized_alpha.hpp"
 #include "fetire/integrate/simulation.hpp"
+#include "fetire/rig/fe_integrator.hpp"
 #include "fetire/rig/monitor.hpp"
 #include "fetire/rig/options.hpp"
 #include "fetire/rig/results.hpp"
@@ -32,9 +33,7 @@ namespace fetire::rig {
 /// less than their own step and mesh errors (docs/benchmarks.md, "Accuracy weight for
 /// rotational DOFs"; tests/rig/test_rig.cpp compares the two).
 inline integrate::GeneralizedAlphaOptions rolling_integrator(const TireDescription& tire) {
-  integrate::GeneralizedAlphaOptions alpha = rolling_integrator();
-  alpha.rotational_accuracy_weight = tire.fe_options.rotational_accuracy_weight;
-  return alpha;
+  return with_fe_options(rolling_integrator(), tire.fe_options);
 }
 
 /// Runs the free-rolling test from the loaded state `at` (rig.contact_model(true), the
