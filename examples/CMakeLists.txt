@@ -19,6 +19,8 @@ foreach(source ${example_sources})
     target_link_libraries(example-${name} PRIVATE fetire_instances)
   endif()
   target_compile_options(example-${name} PRIVATE -Wall -Wextra -Wpedantic)
+  # The bundled tire, roads and rig result, beside this directory in fetire's source tree.
+  target_compile_definitions(example-${name} PRIVATE FETIRE_EXAMPLE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
   add_test(NAME "example: ${name}" COMMAND example-${name} --quick)
   set_tests_properties("example: ${name}" PROPERTIES LABELS "example")
 endforeach()
