@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <type_traits>
 
 #include "fetire/contact/concepts.hpp"
 #include "fetire/core/error.hpp"
@@ -142,6 +143,19 @@ inline BrushStribeck brush_stribeck_from(const ContactParameters& contact) {
   law.friction.stribeck_velocity = contact.v_stribeck;
   law.friction.exponent = contact.stribeck_exponent;
   require_valid(law.friction);
+  return law;
+}
+
+/// The law of a tire file's "contact" block (the rig's customisation point, rig::RigContactLaw):
+/// brush_stribeck_from().
+inline BrushStribeck contact_law_from(std::type_identity<BrushStribeck>, const ContactParameters& contact) {
+  return brush_stribeck_from(contact);
+}
+
+/// The same law with friction off (the rig's load equilibria, 33.3.13.4.1): bristles carry
+/// normal forces only.
+inline BrushStribeck frictionless(BrushStribeck law) {
+  law.friction_enabled = false;
   return law;
 }
 

@@ -7,9 +7,11 @@
 /// multibody codes, and proves that the contact kernel does not depend on the brush law.
 
 #include <cmath>
+#include <type_traits>
 
 #include "fetire/contact/concepts.hpp"
 #include "fetire/core/error.hpp"
+#include "fetire/description/tire_description.hpp"
 
 namespace fetire::contact {
 
@@ -55,5 +57,21 @@ struct RegularizedCoulomb {
 };
 
 static_assert(ContactLaw<RegularizedCoulomb>);
+
+/// Regularised Coulomb for a tire file's "contact" block (the rig's customisation point,
+/// rig::RigContactLaw): mu the static coefficient f0 (the brush law's peak), eps its default.
+/// \throws ArgumentError for an f0 out of range
+inline RegularizedCoulomb contact_law_from(std::type_identity<RegularizedCoulomb>, const ContactParameters& contact) {
+  RegularizedCoulomb law;
+  law.friction_coefficient = contact.f0;
+  law.validate();
+  return law;
+}
+
+/// The same law with friction off (the rig's load equilibria): mu = 0.
+inline RegularizedCoulomb frictionless(RegularizedCoulomb law) {
+  law.friction_coefficient = 0.0;
+  return law;
+}
 
 } // namespace fetire::contact

@@ -282,4 +282,11 @@ private:
   }
 };
 
+/// Cvode's settings from generalized-alpha's (options_for, integrate/generalized_alpha_options.hpp).
+inline CvodeOptions integrator_options(std::type_identity<CvodeOptions>, const GeneralizedAlphaOptions& options) {
+  CvodeOptions out;
+  detail::set_from_generalized_alpha(out, options);
+  return out;
+}
+
 } // namespace fetire::integrate

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "fetire/core/error.hpp"
 
@@ -170,6 +171,22 @@ inline NewtonMatrixStrategy newton_matrix_strategy(const GeneralizedAlphaOptions
   if (o.keep_decomposition_steps == 0) return NewtonMatrixStrategy::full_newton;  // a new matrix every iteration: nothing to correct
   if (o.local_correction_threshold > 0.0) return NewtonMatrixStrategy::local_correction;
   return NewtonMatrixStrategy::kept_factorization;
+}
+
+/// The rig's integrator settings are generalized-alpha's (rig/options.hpp: rig.json and the
+/// command line know them); integrator I gets its own from them through options_for<I>():
+/// an overload `integrator_options(std::type_identity<I::Options>, const
+/// GeneralizedAlphaOptions&)` beside I (integrate/ida.hpp, integrate/cvode.hpp), found by
+/// argument-dependent lookup. Generalized-alpha takes them as they are.
+inline GeneralizedAlphaOptions integrator_options(std::type_identity<GeneralizedAlphaOptions>,
+                                                  const GeneralizedAlphaOptions& options) {
+  return options;
+}
+
+/// The Options of integrator I from generalized-alpha's settings (see integrator_options).
+template <typename I>
+typename I::Options options_for(const GeneralizedAlphaOptions& options) {
+  return integrator_options(std::type_identity<typename I::Options>{}, options);
 }
 
 } // namespace fetire::integrate

@@ -262,4 +262,11 @@ private:
   int steps_on_factorization_ = 0;  ///< accepted steps taken with the current factorization
 };
 
+/// Ida's settings from generalized-alpha's (options_for, integrate/generalized_alpha_options.hpp).
+inline IdaOptions integrator_options(std::type_identity<IdaOptions>, const GeneralizedAlphaOptions& options) {
+  IdaOptions out;
+  detail::set_from_generalized_alpha(out, options);
+  return out;
+}
+
 } // namespace fetire::integrate

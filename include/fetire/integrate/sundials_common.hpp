@@ -33,6 +33,7 @@
 #include "fetire/core/error.hpp"
 #include "fetire/core/klu_solver.hpp"
 #include "fetire/core/sundials_callback.hpp"
+#include "fetire/integrate/generalized_alpha_options.hpp"
 #include "fetire/integrate/second_order_system.hpp"
 
 namespace fetire::integrate {
@@ -78,6 +79,24 @@ struct SundialsOptions {
 };
 
 namespace detail {
+
+/// The settings a SUNDIALS integrator shares with generalized-alpha's (integrator_options,
+/// integrate/generalized_alpha_options.hpp): its tolerances, the accuracy weight for rotational
+/// DOFs, the kept factorisation, Newton's iteration limit, the first step, and as the largest
+/// step generalized-alpha's fixed step (or its max_step when adaptive), so that both resolve
+/// the same time scales. The rates' absolute tolerance is the coordinates' over one step.
+inline void set_from_generalized_alpha(SundialsOptions& s, const GeneralizedAlphaOptions& o) {
+  s.relative_tolerance = o.relative_tolerance;
+  s.absolute_tolerance = o.absolute_tolerance;
+  s.rate_absolute_tolerance = o.absolute_tolerance / o.step;
+  s.rotational_accuracy_weight = o.rotational_accuracy_weight;
+  s.keep_decomposition = o.keep_decomposition_steps > 0;
+  s.keep_decomposition_steps = std::max(1, o.keep_decomposition_steps);
+  s.max_nonlinear_iterations = o.max_newton_iterations;
+  s.initial_step = o.step;
+  s.max_step = o.adaptive ? (std::isfinite(o.max_step) ? o.max_step : 0.0) : o.step;
+  s.min_step = o.min_step;
+}
 
 /// Deleters of SUNDIALS objects for std::unique_ptr.
 struct SunContextFree {

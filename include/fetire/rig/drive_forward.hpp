@@ -27,8 +27,9 @@ namespace fetire::rig {
 /// Drives the wheel from the load equilibrium `at` (see the file comment). A failed or
 /// interrupted run keeps its history.
 /// \throws ArgumentError for bad options
-template <element::ElementFormulation E>
-DriveForwardResult drive_forward(RigTire<E>& rig, const LoadedState& at, const DriveForwardOptions& options = {},
+template <template <class> class Integrator = integrate::GeneralizedAlpha, element::ElementFormulation E,
+          RigContactLaw Law>
+DriveForwardResult drive_forward(RigTire<E, Law>& rig, const LoadedState& at, const DriveForwardOptions& options = {},
                                  const TestMonitor& monitor = {}) {
   require_argument(std::isfinite(options.traction_torque), "DriveForwardOptions.traction_torque [N m]",
                    options.traction_torque, "finite");
@@ -41,12 +42,12 @@ DriveForwardResult drive_forward(RigTire<E>& rig, const LoadedState& at, const D
   support.held[0] = false;
   support.damping[0] = options.longitudinal_damping;
   support.applied[4] = options.traction_torque;
-  using System = RigSystem<E>;
+  using System = RigSystem<E, Law>;
   System system(rig, support, true, contact_data, rig.ground());
   const VectorX q0 = system.system_coordinates(at.q, at.hub_pose);
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
-  integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0,
-                                                                        VectorX::Zero(q0.size()));
+  integrate::Simulation<System, Integrator> simulation(
+      system, integrate::options_for<Integrator<System>>(options.integrator), 0.0, q0, VectorX::Zero(q0.size()));
   detail::attach(simulation, monitor, system, contact_data);
 
   const int rim = rig.model().rim_first();
@@ -68,9 +69,9 @@ DriveForwardResult drive_forward(RigTire<E>& rig, const LoadedState& at, const D
 
 /// The rig's templates of driving forward for element policy E, compiled once for fetire's own
 /// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
-#define FETIRE_RIG_DRIVE_FORWARD_INSTANCES(kind, E)                                                                   \
-  kind template fetire::rig::DriveForwardResult fetire::rig::drive_forward<E>(                                        \
-      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::DriveForwardOptions&,             \
+#define FETIRE_RIG_DRIVE_FORWARD_INSTANCES(kind, E)                                                                    \
+  kind template fetire::rig::DriveForwardResult fetire::rig::drive_forward(                                            \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::DriveForwardOptions&,              \
       const fetire::rig::TestMonitor&);
 
 #ifdef FETIRE_EXTERN_TEMPLATES

@@ -40,8 +40,9 @@ inline integrate::GeneralizedAlphaOptions rolling_integrator(const TireDescripti
 /// fixed road of the rig moving at -speed along x).
 /// A failed or interrupted run keeps the history so far and its means (result.run says when and why).
 /// \throws ArgumentError for bad options
-template <element::ElementFormulation E>
-FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const FreeRollingOptions& options = {},
+template <template <class> class Integrator = integrate::GeneralizedAlpha, element::ElementFormulation E,
+          RigContactLaw Law>
+FreeRollingResult free_rolling(RigTire<E, Law>& rig, const LoadedState& at, const FreeRollingOptions& options = {},
                                const TestMonitor& monitor = {}) {
   require_argument(std::isfinite(options.speed) && options.speed > 0.0, "FreeRollingOptions.speed [m/s]", options.speed,
                    "> 0");
@@ -51,7 +52,7 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
   rig.reset_element_frames();
   contact::ContactData contact_data(rig.contact_model(true).layout);
   road::Ground ground = rig.ground();  // at rest while the anchors are set, then pulled
-  using System = RigSystem<E>;
+  using System = RigSystem<E, Law>;
   System system(rig, tire::RimSupport::free_rolling(detail::rest_pose(), -at.load), true, contact_data, ground);
   const VectorX q0 = system.system_coordinates(at.q, at.hub_pose);
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));
@@ -62,7 +63,8 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
   VectorX q_dot0 = VectorX::Zero(q0.size());
   q_dot0[spin] = options.speed / at.centre_height;
   if (system.hub_index(4) >= 0) q_dot0[system.hub_index(4)] = q_dot0[spin];
-  integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0, q_dot0);
+  integrate::Simulation<System, Integrator> simulation(
+      system, integrate::options_for<Integrator<System>>(options.integrator), 0.0, q0, q_dot0);
   detail::attach(simulation, monitor, system, contact_data);
 
   FreeRollingResult result;
@@ -102,9 +104,9 @@ FreeRollingResult free_rolling(RigTire<E>& rig, const LoadedState& at, const Fre
 
 /// The rig's templates of free rolling for element policy E, compiled once for fetire's own
 /// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
-#define FETIRE_RIG_FREE_ROLLING_INSTANCES(kind, E)                                                                    \
-  kind template fetire::rig::FreeRollingResult fetire::rig::free_rolling<E>(                                          \
-      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::FreeRollingOptions&,              \
+#define FETIRE_RIG_FREE_ROLLING_INSTANCES(kind, E)                                                                     \
+  kind template fetire::rig::FreeRollingResult fetire::rig::free_rolling(                                              \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::FreeRollingOptions&,               \
       const fetire::rig::TestMonitor&);
 
 #ifdef FETIRE_EXTERN_TEMPLATES

@@ -25,17 +25,17 @@ namespace fetire::rig {
 /// The wheel on the rig's hub joint, direct or through the hub coupling (see the file
 /// comment). A SecondOrderSystem; holds references to the rig, the contact data and the
 /// ground, which must outlive it. Not copyable.
-template <element::ElementFormulation E>
+template <element::ElementFormulation E, RigContactLaw LawT = contact::BrushStribeck>
 class RigSystem {
 public:
-  using Law = contact::BrushStribeck;
+  using Law = LawT;
   using Direct = tire::TireSystem<E, Law>;
   using Coupled = HubCoupledSystem<E, Law>;
 
   /// \param hub_joint the hub joint (RimSupport's meaning, on the hub's coordinates)
   /// \param friction the tire file's friction (true) or friction off (the load equilibria)
   /// \param contact_data bristle states, made from rig.contact_model(friction).layout
-  RigSystem(RigTire<E>& rig, const tire::RimSupport& hub_joint, bool friction, contact::ContactData& contact_data,
+  RigSystem(RigTire<E, Law>& rig, const tire::RimSupport& hub_joint, bool friction, contact::ContactData& contact_data,
             const road::Ground& ground)
       : rim_(rig.model().rim_first()) {
     if (rig.hub_coupling())

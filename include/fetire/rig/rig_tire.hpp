@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <type_traits>
 
 #include "fetire/contact/brush_stribeck.hpp"
 #include "fetire/contact/road_contact.hpp"
@@ -41,12 +42,24 @@ struct RigTireOptions {
 /// The rim's coordinates (x, y, z, pi_x, pi_y, pi_z): m and rad (33.2.2).
 using RimPose = Eigen::Matrix<double, 6, 1>;
 
-/// A tire on the rig. Not copyable: the systems built on it hold references to its parts.
-template <element::ElementFormulation E = element::CraigBamptonTrapezoid>
+/// A contact law the rig can build from a tire file: a contact::ContactLaw with two free
+/// functions beside it, found by argument-dependent lookup: `contact_law_from(
+/// std::type_identity<L>, const ContactParameters&)` (the law of the file's "contact" block)
+/// and `frictionless(L)` (the same law with friction off, for the load equilibria).
+/// contact::BrushStribeck and contact::RegularizedCoulomb have them.
+template <typename L>
+concept RigContactLaw = contact::ContactLaw<L> && requires(const L& law, const ContactParameters& parameters) {
+  { contact_law_from(std::type_identity<L>{}, parameters) } -> std::same_as<L>;
+  { frictionless(law) } -> std::same_as<L>;
+};
+
+/// A tire on the rig, for element policy E and contact law LawT. Not copyable: the systems
+/// built on it hold references to its parts.
+template <element::ElementFormulation E = element::CraigBamptonTrapezoid, RigContactLaw LawT = contact::BrushStribeck>
 class RigTire {
 public:
-  using Law = contact::BrushStribeck;
-  /// The direct form of the rig system (the rim is the hub); the rig tests use RigSystem<E>.
+  using Law = LawT;
+  /// The direct form of the rig system (the rim is the hub); the rig tests use RigSystem<E, Law>.
   using System = tire::TireSystem<E, Law>;
 
   /// Builds and inflates the tire of `description` (mesh sizes from `options` if set).
@@ -55,7 +68,8 @@ public:
       : description_(with_mesh(std::move(description), options)),
         model_(tire::make_tire_model<E>(description_, with_gravity(options.gravity))), data_(model_, options.threads),
         inflated_(tire::inflated_equilibrium(model_, data_)),
-        contact_(contact::make_contact_model(model_.mesh, description_, contact::brush_stribeck_from(description_.contact))),
+        contact_(contact::make_contact_model(model_.mesh, description_,
+                                             contact_law_from(std::type_identity<Law>{}, description_.contact))),
         frictionless_(without_friction(contact_)),
         ground_(road::fixed_ground(std::make_shared<road::FlatRoad>(road_height()))),
         hub_coupling_(options.hub_coupling) {
@@ -102,7 +116,7 @@ private:
   }
   static contact::ContactModel<Law> without_friction(const contact::ContactModel<Law>& with) {
     contact::ContactModel<Law> model = with;
-    model.law.friction_enabled = false;
+    model.law = frictionless(model.law);
     return model;
   }
 

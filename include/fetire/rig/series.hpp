@@ -67,8 +67,9 @@ inline bool stopped_early(const integrate::RunResult& run, SeriesResult& series,
 /// the series after the loads finished before it (result.message says which test, at what
 /// load, when and why).
 /// \throws ArgumentError for bad options, or `finished` loads that are not the first of `options.loads`
-template <element::ElementFormulation E>
-SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const SeriesMonitor& monitor = {},
+template <template <class> class Integrator = integrate::GeneralizedAlpha, element::ElementFormulation E,
+          RigContactLaw Law>
+SeriesResult run_series(RigTire<E, Law>& rig, const SeriesOptions& options, const SeriesMonitor& monitor = {},
                         std::vector<LoadResult> finished = {}, double finished_unloaded_radius = 0.0) {
   options.validate(rig.tire_weight());
   require_argument(finished.size() <= options.loads.size(), "finished loads", finished.size(),
@@ -127,7 +128,7 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
     free.duration = options.free_rolling_time;
     free.averaging_window = options.free_rolling_window;
     free.integrator = options.integrator;
-    r.free_rolling = free_rolling(rig, at, free, monitor_for(load, SeriesTest::free_rolling));
+    r.free_rolling = free_rolling<Integrator>(rig, at, free, monitor_for(load, SeriesTest::free_rolling));
     r.free_rolling.time.clear();
     r.free_rolling.spin_history.clear();
     if (detail::stopped_early(r.free_rolling.run, series, load, SeriesTest::free_rolling)) return series;
@@ -137,17 +138,17 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
       return SlipTestOptions{options.speed, r.free_rolling.effective_radius, options.settle_time, program,
                              options.integrator};
     };
-    r.lateral = lateral_slip_test(rig, at, LateralSlipOptions(slip_test(options.lateral)),
-                                  monitor_for(load, SeriesTest::lateral_slip));
+    r.lateral = lateral_slip_test<Integrator>(rig, at, LateralSlipOptions(slip_test(options.lateral)),
+                                              monitor_for(load, SeriesTest::lateral_slip));
     if (detail::stopped_early(r.lateral.run, series, load, SeriesTest::lateral_slip)) return series;
 
-    r.longitudinal = longitudinal_slip_test(rig, at, LongitudinalSlipOptions(slip_test(options.longitudinal)),
-                                            monitor_for(load, SeriesTest::longitudinal_slip));
+    r.longitudinal = longitudinal_slip_test<Integrator>(
+        rig, at, LongitudinalSlipOptions(slip_test(options.longitudinal)), monitor_for(load, SeriesTest::longitudinal_slip));
     if (detail::stopped_early(r.longitudinal.run, series, load, SeriesTest::longitudinal_slip)) return series;
 
     r.max_yaw_moment_estimate = r.statics.rot_z_sticking_factor * rig.description().contact.f0 * load;
     if (options.standing_turn) {
-      r.turn = standing_turn(rig, at, options.turn, monitor_for(load, SeriesTest::standing_turn));
+      r.turn = standing_turn<Integrator>(rig, at, options.turn, monitor_for(load, SeriesTest::standing_turn));
       r.turn.time.clear();
       r.turn.yaw.clear();
       r.turn.yaw_moment.clear();
@@ -166,9 +167,9 @@ SeriesResult run_series(RigTire<E>& rig, const SeriesOptions& options, const Ser
 
 /// The rig's templates of the series for element policy E, compiled once for fetire's own
 /// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
-#define FETIRE_RIG_SERIES_INSTANCES(kind, E)                                                                          \
-  kind template fetire::rig::SeriesResult fetire::rig::run_series<E>(                                                 \
-      fetire::rig::RigTire<E>&, const fetire::rig::SeriesOptions&, const fetire::rig::SeriesMonitor&,                 \
+#define FETIRE_RIG_SERIES_INSTANCES(kind, E)                                                                           \
+  kind template fetire::rig::SeriesResult fetire::rig::run_series(                                                     \
+      fetire::rig::RigTire<E>&, const fetire::rig::SeriesOptions&, const fetire::rig::SeriesMonitor&,                  \
       std::vector<fetire::rig::LoadResult>, double);
 
 #ifdef FETIRE_EXTERN_TEMPLATES

@@ -76,8 +76,9 @@ struct SlipRun {
 
 /// Runs `program` from the load equilibrium `at`: the Ground pulled back at `speed`, the hub
 /// free in height under the load, spin and yaw held and moving as `spin` and `yaw` say.
-template <element::ElementFormulation E>
-SlipRun run_slip_program(RigTire<E>& rig, const LoadedState& at, double speed, tire::TimeFunction spin,
+template <template <class> class Integrator = integrate::GeneralizedAlpha, element::ElementFormulation E,
+          RigContactLaw Law>
+SlipRun run_slip_program(RigTire<E, Law>& rig, const LoadedState& at, double speed, tire::TimeFunction spin,
                          tire::TimeFunction yaw, const SlipProgram& program,
                          const integrate::GeneralizedAlphaOptions& integrator, const TestMonitor& monitor) {
   rig.reset_element_frames();
@@ -86,14 +87,14 @@ SlipRun run_slip_program(RigTire<E>& rig, const LoadedState& at, double speed, t
   tire::RimSupport support = tire::RimSupport::vertical_load(detail::rest_pose(), -at.load);
   support.motion[4] = std::move(spin);
   support.motion[5] = std::move(yaw);
-  using System = RigSystem<E>;
+  using System = RigSystem<E, Law>;
   System system(rig, support, true, contact_data, ground);
   const VectorX q0 = system.system_coordinates(at.q, at.hub_pose);
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));  // anchors at the resting contact points
   ground.velocity = Vector3(-speed, 0.0, 0.0);
   // The nodes start with the rim's spin (their coordinates are relative to the rim): zero rates.
-  integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, integrator, 0.0, q0,
-                                                                        VectorX::Zero(q0.size()));
+  integrate::Simulation<System, Integrator> simulation(
+      system, integrate::options_for<Integrator<System>>(integrator), 0.0, q0, VectorX::Zero(q0.size()));
   attach(simulation, monitor, system, contact_data);
 
   const std::size_t count = program.levels().size();
@@ -136,8 +137,9 @@ SlipRun run_slip_program(RigTire<E>& rig, const LoadedState& at, double speed, t
 /// Runs the lateral slip test from the load equilibrium `at` (see the file comment). A failed
 /// or interrupted run keeps the points finished so far (result.run says when and why).
 /// \throws ArgumentError for bad options
-template <element::ElementFormulation E>
-LateralSlipCurve lateral_slip_test(RigTire<E>& rig, const LoadedState& at, LateralSlipOptions options,
+template <template <class> class Integrator = integrate::GeneralizedAlpha, element::ElementFormulation E,
+          RigContactLaw Law>
+LateralSlipCurve lateral_slip_test(RigTire<E, Law>& rig, const LoadedState& at, LateralSlipOptions options,
                                    const TestMonitor& monitor = {}) {
   options.program.start = options.settle_time;
   options.validate("LateralSlipOptions");
@@ -145,7 +147,7 @@ LateralSlipCurve lateral_slip_test(RigTire<E>& rig, const LoadedState& at, Later
                    options.direction, "+1 or -1");
 
   const double spin_rate = options.speed / options.effective_radius, spin0 = at.hub_pose[4];
-  const detail::SlipRun run = detail::run_slip_program(
+  const detail::SlipRun run = detail::run_slip_program<Integrator>(
       rig, at, options.speed,
       [spin_rate, spin0](double t) { return tire::PrescribedValue{spin0 + spin_rate * t, spin_rate, 0.0}; },
       slip_control(options.program, options.direction * std::numbers::pi / 180.0), options.program, options.integrator,
@@ -220,14 +222,16 @@ inline tire::TimeFunction spin_for_slip(const SlipProgram& program, double speed
 /// Runs the longitudinal slip test from the load equilibrium `at` (see the file comment). A
 /// failed or interrupted run keeps the points finished so far (result.run says when and why).
 /// \throws ArgumentError for bad options
-template <element::ElementFormulation E>
-LongitudinalSlipCurve longitudinal_slip_test(RigTire<E>& rig, const LoadedState& at, LongitudinalSlipOptions options,
+template <template <class> class Integrator = integrate::GeneralizedAlpha, element::ElementFormulation E,
+          RigContactLaw Law>
+LongitudinalSlipCurve longitudinal_slip_test(RigTire<E, Law>& rig, const LoadedState& at,
+                                             LongitudinalSlipOptions options,
                                              const TestMonitor& monitor = {}) {
   options.program.start = options.settle_time;
   options.validate("LongitudinalSlipOptions");
 
   const double angle0 = at.hub_pose[4];
-  const detail::SlipRun run = detail::run_slip_program(
+  const detail::SlipRun run = detail::run_slip_program<Integrator>(
       rig, at, options.speed, spin_for_slip(options.program, options.speed, options.effective_radius, angle0),
       constant_control(0.0), options.program, options.integrator, monitor);
 
@@ -253,12 +257,12 @@ LongitudinalSlipCurve longitudinal_slip_test(RigTire<E>& rig, const LoadedState&
 
 /// The rig's templates of the slip tests for element policy E, compiled once for fetire's own
 /// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
-#define FETIRE_RIG_SLIP_INSTANCES(kind, E)                                                                            \
-  kind template fetire::rig::LateralSlipCurve fetire::rig::lateral_slip_test<E>(                                      \
-      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, fetire::rig::LateralSlipOptions,                     \
-      const fetire::rig::TestMonitor&);                                                                               \
-  kind template fetire::rig::LongitudinalSlipCurve fetire::rig::longitudinal_slip_test<E>(                            \
-      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, fetire::rig::LongitudinalSlipOptions,                \
+#define FETIRE_RIG_SLIP_INSTANCES(kind, E)                                                                             \
+  kind template fetire::rig::LateralSlipCurve fetire::rig::lateral_slip_test(                                          \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, fetire::rig::LateralSlipOptions,                      \
+      const fetire::rig::TestMonitor&);                                                                                \
+  kind template fetire::rig::LongitudinalSlipCurve fetire::rig::longitudinal_slip_test(                                \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, fetire::rig::LongitudinalSlipOptions,                 \
       const fetire::rig::TestMonitor&);
 
 #ifdef FETIRE_EXTERN_TEMPLATES

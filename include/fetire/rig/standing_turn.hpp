@@ -32,8 +32,9 @@ namespace fetire::rig {
 /// Turns the standing wheel from the load equilibrium `at` (see the file comment). A failed
 /// or interrupted run keeps its history and its maximum so far.
 /// \throws ArgumentError for bad options
-template <element::ElementFormulation E>
-StandingTurnResult standing_turn(RigTire<E>& rig, const LoadedState& at, const StandingTurnOptions& options = {},
+template <template <class> class Integrator = integrate::GeneralizedAlpha, element::ElementFormulation E,
+          RigContactLaw Law>
+StandingTurnResult standing_turn(RigTire<E, Law>& rig, const LoadedState& at, const StandingTurnOptions& options = {},
                                  const TestMonitor& monitor = {}) {
   require_argument(std::isfinite(options.angle) && options.angle > 0.0, "StandingTurnOptions.angle [rad]",
                    options.angle, "> 0");
@@ -45,12 +46,12 @@ StandingTurnResult standing_turn(RigTire<E>& rig, const LoadedState& at, const S
   support.pose[4] = at.hub_pose[4];
   const tire::TimeFunction yaw = step_control(0.0, 0.0, options.duration, options.angle);
   support.motion[5] = yaw;
-  using System = RigSystem<E>;
+  using System = RigSystem<E, Law>;
   System system(rig, support, true, contact_data, rig.ground());
   const VectorX q0 = system.system_coordinates(at.q, at.hub_pose);
   system.accept_step(0.0, q0, VectorX::Zero(q0.size()));  // anchors at the resting contact points
-  integrate::Simulation<System, integrate::GeneralizedAlpha> simulation(system, options.integrator, 0.0, q0,
-                                                                        VectorX::Zero(q0.size()));
+  integrate::Simulation<System, Integrator> simulation(
+      system, integrate::options_for<Integrator<System>>(options.integrator), 0.0, q0, VectorX::Zero(q0.size()));
   detail::attach(simulation, monitor, system, contact_data);
 
   StandingTurnResult result;
@@ -74,9 +75,9 @@ StandingTurnResult standing_turn(RigTire<E>& rig, const LoadedState& at, const S
 
 /// The rig's templates of the standing turn for element policy E, compiled once for fetire's own
 /// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
-#define FETIRE_RIG_STANDING_TURN_INSTANCES(kind, E)                                                                   \
-  kind template fetire::rig::StandingTurnResult fetire::rig::standing_turn<E>(                                        \
-      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::StandingTurnOptions&,             \
+#define FETIRE_RIG_STANDING_TURN_INSTANCES(kind, E)                                                                    \
+  kind template fetire::rig::StandingTurnResult fetire::rig::standing_turn(                                            \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, const fetire::rig::StandingTurnOptions&,              \
       const fetire::rig::TestMonitor&);
 
 #ifdef FETIRE_EXTERN_TEMPLATES

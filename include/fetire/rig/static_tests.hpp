@@ -70,8 +70,8 @@ inline RimPose rest_pose() { return RimPose::Zero(); }
 /// The static equilibrium of `system` from the wheel coordinates `start` (the hub where the
 /// rim is), accepted (the contact outputs and anchors of `contact_data` describe it
 /// afterwards): its wheel coordinates, and the hub's in `hub_pose` if given.
-template <element::ElementFormulation E>
-VectorX settle(RigSystem<E>& system, const VectorX& start, const tire::StaticEquilibriumOptions& options,
+template <element::ElementFormulation E, RigContactLaw Law>
+VectorX settle(RigSystem<E, Law>& system, const VectorX& start, const tire::StaticEquilibriumOptions& options,
                int* iterations = nullptr, RimPose* hub_pose = nullptr) {
   const tire::StaticEquilibriumResult rest = tire::static_equilibrium(system, system.system_coordinates(start), 0.0, options);
   system.accept_step(0.0, rest.q, VectorX::Zero(rest.q.size()));
@@ -100,15 +100,15 @@ inline double sticking_factor(const std::vector<contact::BristleResult>& bristle
 /// The wheel released at rest from `start` under `load`, friction off, a damper on the hub's
 /// height, integrated until it is at rest (33.3.13.2.1): its wheel coordinates then.
 /// \throws solve::NonlinearSolveError when it does not come to rest
-template <element::ElementFormulation E>
-VectorX rest_by_integration(RigTire<E>& rig, double load, const VectorX& start, const StaticTestOptions& options,
+template <element::ElementFormulation E, RigContactLaw Law>
+VectorX rest_by_integration(RigTire<E, Law>& rig, double load, const VectorX& start, const StaticTestOptions& options,
                             LoadedState& state) {
   require_argument(options.integration_hub_damping > 0.0, "StaticTestOptions.integration_hub_damping [N s/m]",
                    options.integration_hub_damping, "> 0");
   contact::ContactData contact_data(rig.contact_model(false).layout);
   tire::RimSupport support = tire::RimSupport::vertical_load(rest_pose(), -load);
   support.damping[2] = options.integration_hub_damping;
-  RigSystem<E> system(rig, support, false, contact_data, rig.ground());
+  RigSystem<E, Law> system(rig, support, false, contact_data, rig.ground());
   integrate::GeneralizedAlphaOptions alpha;
   alpha.rho_infinity = 0.5;
   alpha.step = 5e-4;
@@ -140,14 +140,14 @@ VectorX rest_by_integration(RigTire<E>& rig, double load, const VectorX& start, 
 /// Equilibrium at `load` (N, > 0, downwards on the hub), friction off (33.3.13.4.1), hub free
 /// in height only, from the wheel coordinates `start` (default: the inflated tire).
 /// \throws ArgumentError for a bad load; solve::NonlinearSolveError when it does not converge
-template <element::ElementFormulation E>
-LoadedState loaded_equilibrium(RigTire<E>& rig, double load, const StaticTestOptions& options = {},
+template <element::ElementFormulation E, RigContactLaw Law>
+LoadedState loaded_equilibrium(RigTire<E, Law>& rig, double load, const StaticTestOptions& options = {},
                                const VectorX* start = nullptr) {
   require_argument(std::isfinite(load) && load > 0.0, "rig load [N]", load, "> 0");
   rig.reset_element_frames();
   contact::ContactData contact_data(rig.contact_model(false).layout);
-  RigSystem<E> system(rig, tire::RimSupport::vertical_load(detail::rest_pose(), -load), false, contact_data,
-                      rig.ground());
+  RigSystem<E, Law> system(rig, tire::RimSupport::vertical_load(detail::rest_pose(), -load), false, contact_data,
+                           rig.ground());
   LoadedState state;
   state.load = load;
   const VectorX& from = start ? *start : rig.inflated().q;
@@ -173,15 +173,15 @@ LoadedState loaded_equilibrium(RigTire<E>& rig, double load, const StaticTestOpt
 }
 
 /// The unloaded radius R0: the centre height at the minimum load, the tire's weight (33.3.14.1).
-template <element::ElementFormulation E>
-LoadedState minimum_load_equilibrium(RigTire<E>& rig, const StaticTestOptions& options = {}) {
+template <element::ElementFormulation E, RigContactLaw Law>
+LoadedState minimum_load_equilibrium(RigTire<E, Law>& rig, const StaticTestOptions& options = {}) {
   return loaded_equilibrium(rig, rig.tire_weight(), options);
 }
 
 /// The static tests at the loaded state `at` (see the file comment), with R0 from the
 /// minimum-load equilibrium.
-template <element::ElementFormulation E>
-StaticResult static_tests(RigTire<E>& rig, const LoadedState& at, double unloaded_radius,
+template <element::ElementFormulation E, RigContactLaw Law>
+StaticResult static_tests(RigTire<E, Law>& rig, const LoadedState& at, double unloaded_radius,
                           const StaticTestOptions& options = {}) {
   require_argument(options.shift > 0.0, "StaticTestOptions.shift [m]", options.shift, "> 0");
   require_argument(options.yaw > 0.0, "StaticTestOptions.yaw [rad]", options.yaw, "> 0");
@@ -207,13 +207,13 @@ StaticResult static_tests(RigTire<E>& rig, const LoadedState& at, double unloade
     {
       // Anchors: accepting the loaded state with friction on sets each touching bristle's
       // anchor at its contact point (no deviation yet).
-      RigSystem<E> at_rest(rig, tire::RimSupport::vertical_load(detail::rest_pose(), -at.load), true, contact_data,
-                           rig.ground());
+      RigSystem<E, Law> at_rest(rig, tire::RimSupport::vertical_load(detail::rest_pose(), -at.load), true, contact_data,
+                                rig.ground());
       at_rest.accept_step(0.0, at_rest.system_coordinates(at.q, at.hub_pose), VectorX::Zero(at_rest.size()));
     }
     RimPose pose = detail::rest_pose();
     pose[coordinate] = offset;
-    RigSystem<E> system(rig, tire::RimSupport::vertical_load(pose, -at.load), true, contact_data, rig.ground());
+    RigSystem<E, Law> system(rig, tire::RimSupport::vertical_load(pose, -at.load), true, contact_data, rig.ground());
     VectorX start = at.q;
     start[rig.model().rim_first() + coordinate] = offset;
     detail::settle<E>(system, start, options.solver);
@@ -241,8 +241,9 @@ struct StaticSeries {
   std::vector<LoadedState> equilibria; ///< the loaded states (start of the dynamic tests)
 };
 
-template <element::ElementFormulation E>
-StaticSeries static_series(RigTire<E>& rig, const std::vector<double>& loads, const StaticTestOptions& options = {}) {
+template <element::ElementFormulation E, RigContactLaw Law>
+StaticSeries static_series(RigTire<E, Law>& rig, const std::vector<double>& loads,
+                           const StaticTestOptions& options = {}) {
   require_argument(!loads.empty(), "rig loads", 0, "at least one load");
   for (std::size_t i = 0; i < loads.size(); ++i)
     require_argument(std::isfinite(loads[i]) && loads[i] > rig.tire_weight() && (i == 0 || loads[i] > loads[i - 1]),
@@ -264,14 +265,14 @@ StaticSeries static_series(RigTire<E>& rig, const std::vector<double>& loads, co
 
 /// The rig's templates of the static tests for element policy E, compiled once for fetire's own
 /// programs (instances/; see FETIRE_ELEMENT_INSTANCES in element/floating_frame.hpp).
-#define FETIRE_RIG_STATIC_INSTANCES(kind, E)                                                                          \
-  kind template fetire::rig::LoadedState fetire::rig::loaded_equilibrium<E>(                                          \
-      fetire::rig::RigTire<E>&, double, const fetire::rig::StaticTestOptions&, const fetire::VectorX*);               \
-  kind template fetire::rig::LoadedState fetire::rig::minimum_load_equilibrium<E>(                                    \
-      fetire::rig::RigTire<E>&, const fetire::rig::StaticTestOptions&);                                               \
-  kind template fetire::rig::StaticResult fetire::rig::static_tests<E>(                                               \
-      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, double, const fetire::rig::StaticTestOptions&);      \
-  kind template fetire::rig::StaticSeries fetire::rig::static_series<E>(                                              \
+#define FETIRE_RIG_STATIC_INSTANCES(kind, E)                                                                           \
+  kind template fetire::rig::LoadedState fetire::rig::loaded_equilibrium(                                              \
+      fetire::rig::RigTire<E>&, double, const fetire::rig::StaticTestOptions&, const fetire::VectorX*);                \
+  kind template fetire::rig::LoadedState fetire::rig::minimum_load_equilibrium(                                        \
+      fetire::rig::RigTire<E>&, const fetire::rig::StaticTestOptions&);                                                \
+  kind template fetire::rig::StaticResult fetire::rig::static_tests(                                                   \
+      fetire::rig::RigTire<E>&, const fetire::rig::LoadedState&, double, const fetire::rig::StaticTestOptions&);       \
+  kind template fetire::rig::StaticSeries fetire::rig::static_series(                                                  \
       fetire::rig::RigTire<E>&, const std::vector<double>&, const fetire::rig::StaticTestOptions&);
 
 #ifdef FETIRE_EXTERN_TEMPLATES
