@@ -35,13 +35,15 @@ foreach(group core material mesh io road element shell tire solve integrate cont
   endif()
 endforeach()
 
-# Generalized-alpha's step loop allocates nothing: a program of its own, since it replaces
-# malloc (glibc) to count every allocation of the process; no precompiled header, no instances.
-add_executable(test_integrate_allocations integrate/allocations/test_generalized_alpha_allocations.cpp
-               $<TARGET_OBJECTS:fetire_catch_main>)
-target_link_libraries(test_integrate_allocations PRIVATE fetire::fetire Catch2::Catch2)
-target_compile_options(test_integrate_allocations PRIVATE -Wall -Wextra -Wpedantic)
-catch_discover_tests(test_integrate_allocations TEST_PREFIX "integrate: " EXTRA_ARGS --warn NoTests)
+# The step loops allocate nothing (generalized-alpha's, the road contact's acceptance): a
+# program of its own, since it replaces malloc (glibc) to count every allocation of the
+# process (allocations/allocation_counter.cpp); no precompiled header.
+add_executable(test_allocations allocations/allocation_counter.cpp allocations/test_generalized_alpha_allocations.cpp
+               allocations/test_contact_acceptance_allocations.cpp $<TARGET_OBJECTS:fetire_catch_main>)
+target_link_libraries(test_allocations PRIVATE fetire::fetire fetire_instances Catch2::Catch2)
+target_compile_definitions(test_allocations PRIVATE ${FETIRE_TEST_DEFINITIONS})
+target_compile_options(test_allocations PRIVATE -Wall -Wextra -Wpedantic)
+catch_discover_tests(test_allocations TEST_PREFIX "allocations: " EXTRA_ARGS --warn NoTests)
 
 # The shell tests run the built command-line program (fetire shell) on problem files they write.
 # The program is a link-time dependency, not add_dependencies(): that would hold back the

@@ -3,18 +3,14 @@
 // (full Newton, kept factorisation with and without Anderson acceleration, local correction,
 // symmetry cache), fixed and adaptive steps, on the ring of masses under a stiff patch of
 // tests/integrate/ring.hpp, whose evaluation itself allocates nothing. The count is of every
-// heap allocation of the process (malloc and its kin, which operator new, Eigen and
-// SuiteSparse's KLU all call), replaced below through glibc's __libc_* entry points; so this
-// test is a program of its own.
-// Under AddressSanitizer, which owns malloc, it reports that it cannot count and passes.
+// heap allocation of the process (allocation_counter.hpp).
 #include "fetire/integrate/generalized_alpha.hpp"
 
 #include <catch2/catch.hpp>
 
-#include "../ring.hpp"
+#include "../integrate/ring.hpp"
+#include "allocation_counter.hpp"
 
-#include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -23,50 +19,6 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define FETIRE_COUNTS_ALLOCATIONS 1
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long long> allocations{0};
-void count() {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-}
-} // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-
-void* malloc(std::size_t size) noexcept {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  count();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  count();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** p, std::size_t alignment, std::size_t size) noexcept {
-  count();
-  *p = __libc_memalign(alignment, size);
-  return *p != nullptr ? 0 : ENOMEM;
-}
-}
-#endif
-
 namespace {
 
 using fetire::integrate::GeneralizedAlpha;
@@ -74,6 +26,8 @@ using fetire::integrate::GeneralizedAlphaOptions;
 using fetire::integrate::NewtonMatrixStrategy;
 
 using Ring = fetire::test::RingUnderPatch;  // tests/integrate/ring.hpp
+using fetire::test::allocations;
+using fetire::test::counting;
 
 struct Setting {
   std::string name;

@@ -3,10 +3,11 @@
 /// The tire as a SecondOrderSystem for the time integrators (integrate/second_order_system.hpp):
 /// the whole wheel (free rim, all coordinates), the tire on a rim held at a fixed pose (the
 /// free nodes' coordinates only; the manual's "frequency computation" hub), or anything
-/// between: a RimSupport holds any of the rim's six coordinates at given values and applies
-/// a constant generalised force on the others (a vertical load on a hub that may only move
-/// up and down). With a contact model and a ground the bristles' forces join the equations
-/// (contact/road_contact.hpp) and their anchors advance on every accepted step.
+/// between: a RimSupport (tire/rim_support.hpp) holds any of the rim's six coordinates at
+/// given values and applies a constant generalised force on the others (a vertical load on a
+/// hub that may only move up and down). With a contact model and a ground the bristles'
+/// forces join the equations (contact/road_contact.hpp) and their anchors advance on every
+/// accepted step (contact/contact_acceptance.hpp; the step loop allocates nothing there).
 
 #include <array>
 #include <functional>
@@ -14,69 +15,16 @@
 #include <optional>
 #include <vector>
 
+#include "fetire/contact/contact_acceptance.hpp"
 #include "fetire/contact/no_contact.hpp"
 #include "fetire/contact/road_contact.hpp"
 #include "fetire/core/rotation.hpp"
 #include "fetire/integrate/second_order_system.hpp"
 #include "fetire/tire/assembly.hpp"
+#include "fetire/tire/rim_support.hpp"
 #include "fetire/tire/tire_model.hpp"
 
 namespace fetire::tire {
-
-/// A prescribed value at a time with its first two time derivatives (units of the coordinate,
-/// per s, per s^2).
-struct PrescribedValue {
-  double value = 0.0, rate = 0.0, acceleration = 0.0;
-};
-
-/// A function of time giving a prescribed value: the rig's controls (33.3.13.1.3).
-using TimeFunction = std::function<PrescribedValue(double)>;
-
-/// How the rim is supported, per rim coordinate k in (x, y, z, pi_x, pi_y, pi_z):
-///  - held: the coordinate is not a system coordinate; it keeps `pose[k]` at rest, or follows
-///    `motion[k](t)` (value, rate and acceleration: the inertia of a prescribed motion is in
-///    the equations);
-///  - free: it carries the generalised force (N on r_w, N m on the 3-1-2 angles' generalised
-///    torques) of the hub joint (33.3.1.2.1), a linear spring-damper towards a target plus loads,
-///        Q_k = applied[k] + load[k](t) - stiffness[k] (q_k - target_k) - damping[k] (q_dot_k - target_rate_k),
-///    the target being `target[k](t)` or `pose[k]` at rest (the manual's -k_x (x - x_t) - d_x v,
-///    the tire load with k_z and d_z, and the spin torque -k_ay (angle - angle_y) - d_ay (omega - om_y)
-///    + traction_torque).
-struct RimSupport {
-  std::array<bool, 6> held{};                                    ///< per rim coordinate (x, y, z, pi_x, pi_y, pi_z)
-  Eigen::Matrix<double, 6, 1> pose = Eigen::Matrix<double, 6, 1>::Zero();     ///< values of the held coordinates
-  Eigen::Matrix<double, 6, 1> applied = Eigen::Matrix<double, 6, 1>::Zero();  ///< constant loads on the free ones
-  std::array<TimeFunction, 6> motion{};   ///< held coordinates that move (empty: at rest at pose)
-  Eigen::Matrix<double, 6, 1> stiffness = Eigen::Matrix<double, 6, 1>::Zero();  ///< joint springs of free coordinates
-  Eigen::Matrix<double, 6, 1> damping = Eigen::Matrix<double, 6, 1>::Zero();    ///< joint dampers of free coordinates
-  std::array<TimeFunction, 6> target{};   ///< spring-damper targets (empty: pose at rest)
-  std::array<TimeFunction, 6> load{};     ///< time-dependent loads on free coordinates, added to applied
-
-  /// Every rim coordinate free (the whole wheel), no load.
-  static RimSupport free() { return {}; }
-  /// The rim held at `pose` (r_w m, pi_w rad).
-  static RimSupport held_at(const Eigen::Matrix<double, 6, 1>& pose) {
-    RimSupport support;
-    support.held.fill(true);
-    support.pose = pose;
-    return support;
-  }
-  /// The rim held at `pose` except its height, which is free under a vertical force
-  /// `vertical_force` (N, along +Z: a downward load is negative).
-  static RimSupport vertical_load(const Eigen::Matrix<double, 6, 1>& pose, double vertical_force) {
-    RimSupport support = held_at(pose);
-    support.held[2] = false;
-    support.applied[2] = vertical_force;
-    return support;
-  }
-  /// The manual's "free rolling" hub (33.3.1): height free under `vertical_force` (N, along
-  /// +Z) and spin pi_y free without torque; position x, y, camber pi_x and yaw pi_z held at `pose`.
-  static RimSupport free_rolling(const Eigen::Matrix<double, 6, 1>& pose, double vertical_force) {
-    RimSupport support = vertical_load(pose, vertical_force);
-    support.held[4] = false;
-    return support;
-  }
-};
 
 /// Adapter of a tire model and its data (and, for Law != contact::NoContact, its road contact)
 /// to integrate::SecondOrderSystem.
@@ -108,7 +56,10 @@ public:
              const road::Ground& ground)
     requires(with_contact)
       : model_(model), data_(data), support_(support), contact_model_(&contact_model), contact_data_(&contact_data),
-        ground_(&ground), road_contact_(std::in_place, contact_model, contact_data, ground) {
+        ground_(&ground), road_contact_(std::in_place, contact_model, contact_data, ground),
+        acceptance_(std::in_place, model.mesh.node_count()),
+        accepted_q_(VectorX::Zero(static_cast<Eigen::Index>(model.coordinate_count()))),
+        accepted_q_dot_(accepted_q_) {
     build_selection();
   }
 
@@ -216,25 +167,28 @@ public:
   void accept_step(double t, const VectorX& q, const VectorX& q_dot) {
     update_held(t);
     if constexpr (with_contact) {
-      const VectorX full_q = wheel_coordinates(q), full_q_dot = wheel_rates(q_dot);
+      // The wheel's coordinates and rates into workspaces of their size (no allocation).
+      accepted_q_ = full_q_;
+      accepted_q_dot_ = full_q_dot_;
+      for (std::size_t k = 0; k < selected_.size(); ++k) {
+        accepted_q_[selected_[k]] = q[static_cast<Eigen::Index>(k)];
+        accepted_q_dot_[selected_[k]] = q_dot[static_cast<Eigen::Index>(k)];
+      }
       const auto& mesh = model_.mesh;
-      std::vector<Vector3> positions(mesh.node_count()), velocities(mesh.node_count());
+      contact::ContactAcceptance& acceptance = *acceptance_;
       const Vector12 zero = Vector12::Zero();
       parallel_for(mesh.node_count(), data_.threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t node = begin; node < end; ++node) {
-          const NodeMotionT<double> motion = node_motion_value(mesh.node_positions[node], node_inputs(model_, node, full_q),
-                                                               node_inputs(model_, node, full_q_dot), zero);
-          positions[node] = motion.position.template head<3>();
-          velocities[node] = motion.velocity.template head<3>();
+          const NodeMotionT<double> motion =
+              node_motion_value(mesh.node_positions[node], node_inputs(model_, node, accepted_q_),
+                                node_inputs(model_, node, accepted_q_dot_), zero);
+          acceptance.node_positions[node] = motion.position.template head<3>();
+          acceptance.node_velocities[node] = motion.velocity.template head<3>();
         }
       });
       const int rim = model_.rim_first();
-      const Matrix3 rim_rotation = rotation_312(Vector3(full_q.segment<3>(rim + 3)));
-      // Forward in the road plane: the spin axis crossed with Z (independent of the spin angle).
-      Vector3 heading = rim_rotation.col(1).cross(Vector3::UnitZ());
-      heading = heading.norm() > 1e-12 ? Vector3(heading.normalized()) : Vector3::UnitX();
-      contact::accept_contact_step(*contact_model_, *contact_data_, mesh, *ground_, t, positions, velocities,
-                                   Vector3(full_q.segment<3>(rim)), heading);
+      acceptance.accept(*contact_model_, *contact_data_, mesh, *ground_, t, Vector3(accepted_q_.segment<3>(rim)),
+                        rotation_312(Vector3(accepted_q_.segment<3>(rim + 3))));
     } else {
       (void)t, (void)q, (void)q_dot;
     }
@@ -444,6 +398,8 @@ private:
   contact::ContactData* contact_data_ = nullptr;
   const road::Ground* ground_ = nullptr;
   std::optional<std::conditional_t<with_contact, contact::RoadContact<Law>, int>> road_contact_;
+  std::optional<contact::ContactAcceptance> acceptance_;  ///< with contact: the accepted nodes' workspaces
+  VectorX accepted_q_, accepted_q_dot_;                   ///< with contact: the accepted wheel state
   std::vector<int> selected_;      ///< wheel coordinate of each system coordinate
   bool whole_ = false;             ///< every wheel coordinate is a system coordinate
   std::vector<int> value_source_;  ///< value index in the wheel's pattern of each system entry
