@@ -15,6 +15,7 @@
 /// Units are SI as the keys name them (mm for deflection and patch length, % for s_x,
 /// degrees for angles).
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
@@ -81,25 +82,84 @@ inline void write_rig_run(nlohmann::ordered_json& j, const integrate::RunResult&
   j["newton_iterations"] = statistics.newton_iterations;
 }
 
-inline nlohmann::ordered_json slip_program_json(const rig::SlipProgram& p, const char* unit) {
+/// One setting of struct S in rig.json: its key, the member, what a reader accepts, and for a
+/// key that older files lack the value they had. A struct's table is the one place its keys
+/// are written and read (write_settings, read_settings), so that the two cannot drift.
+template <typename S>
+struct SettingField {
+  enum class Accepts { positive, range, integer_range };
+  const char* key;
+  double S::*number = nullptr;  ///< a double member, or
+  int S::*integer = nullptr;    ///< an int member
+  Accepts accepts = Accepts::positive;
+  double low = 0.0, high = 0.0;  ///< range and integer_range: [low, high]
+  const char* what = "";         ///< the range's meaning, for the message
+  std::optional<double> absent{};  ///< the value of a file without the key; none: required
+};
+
+template <typename S, std::size_t N>
+nlohmann::ordered_json write_settings(const S& s, const std::array<SettingField<S>, N>& fields) {
   nlohmann::ordered_json j;
-  j[std::string("max_") + unit] = p.max;
-  j[std::string("step_") + unit] = p.step;
-  j["transition_time_s"] = p.transition_time;
-  j["hold_time_s"] = p.hold_time;
-  j["averaging_time_s"] = p.averaging_window;
+  for (const SettingField<S>& f : fields) {
+    if (f.number) j[f.key] = s.*(f.number);
+    else j[f.key] = s.*(f.integer);
+  }
   return j;
 }
 
-inline nlohmann::ordered_json integrator_json(const integrate::GeneralizedAlphaOptions& o) {
-  nlohmann::ordered_json j;
-  j["step_s"] = o.step;
-  j["rho_infinity"] = o.rho_infinity;
-  j["keep_decomposition_steps"] = o.keep_decomposition_steps;
-  j["local_correction_threshold"] = o.local_correction_threshold;
-  j["symmetry_cache_size"] = o.symmetry_cache_size;
-  j["rotational_accuracy_weight"] = o.rotational_accuracy_weight;
-  return j;
+template <typename S, std::size_t N>
+void read_settings(const JsonReader& j, S& s, const std::array<SettingField<S>, N>& fields) {
+  if (!j.json().is_object()) j.fail("an object");
+  for (auto it = j.json().begin(); it != j.json().end(); ++it) {  // as JsonReader::only_keys
+    bool known = false;
+    for (const SettingField<S>& f : fields) known = known || it.key() == f.key;
+    if (known) continue;
+    std::string list;
+    for (const SettingField<S>& f : fields) list += (list.empty() ? "" : ", ") + std::string(f.key);
+    throw FileError(j.file(), j.path().empty() ? it.key() : j.path() + "." + it.key(), "(unknown key)",
+                    "one of the keys " + list);
+  }
+  using Accepts = typename SettingField<S>::Accepts;
+  for (const SettingField<S>& f : fields) {
+    double value = 0.0;
+    if (!j.has(f.key) && f.absent) {
+      value = *f.absent;
+    } else {
+      const JsonReader v = j[f.key];
+      value = f.accepts == Accepts::positive ? v.positive(f.what)
+              : f.accepts == Accepts::range  ? v.number_in(f.low, f.high, f.what)
+                                             : static_cast<double>(v.integer_in(static_cast<std::size_t>(f.low),
+                                                                                static_cast<std::size_t>(f.high), f.what));
+    }
+    if (f.number) s.*(f.number) = value;
+    else s.*(f.integer) = static_cast<int>(value);
+  }
+}
+
+/// A slip program's keys; its levels in `unit` ("percent" for s_x, "deg" for alpha).
+inline std::array<SettingField<rig::SlipProgram>, 5> slip_program_fields(bool percent) {
+  using F = SettingField<rig::SlipProgram>;
+  return {F{percent ? "max_percent" : "max_deg", &rig::SlipProgram::max},
+          F{percent ? "step_percent" : "step_deg", &rig::SlipProgram::step},
+          F{"transition_time_s", &rig::SlipProgram::transition_time},
+          F{"hold_time_s", &rig::SlipProgram::hold_time},
+          F{"averaging_time_s", &rig::SlipProgram::averaging_window}};
+}
+
+/// The rig's integrator settings (generalized-alpha's) in rig.json.
+inline std::array<SettingField<integrate::GeneralizedAlphaOptions>, 6> integrator_fields() {
+  using O = integrate::GeneralizedAlphaOptions;
+  using F = SettingField<O>;
+  return {F{"step_s", &O::step},
+          F{"rho_infinity", &O::rho_infinity, nullptr, F::Accepts::range, 0.0, 1.0},
+          F{"keep_decomposition_steps", nullptr, &O::keep_decomposition_steps, F::Accepts::integer_range, 0.0, 1e6},
+          // Absent in files written before the local correction existed: it was off.
+          F{"local_correction_threshold", &O::local_correction_threshold, nullptr, F::Accepts::range, 0.0, 1e6, "", 0.0},
+          // Absent in files written before the Newton matrices by symmetry phase: none were kept.
+          F{"symmetry_cache_size", nullptr, &O::symmetry_cache_size, F::Accepts::integer_range, 0.0, 64.0, "", 0.0},
+          // Absent in files written before the tire's weight reached the rig's integrator: it was 1.
+          F{"rotational_accuracy_weight", &O::rotational_accuracy_weight, nullptr, F::Accepts::range, 0.01, 1.0,
+            "the manual's range (33.3.4)", 1.0}};
 }
 
 /// An optional number: 0 (or `fallback`) when absent.
@@ -147,33 +207,6 @@ inline void read_rig_run(const JsonReader& j, integrate::RunResult& run, integra
   statistics.failed_steps = optional_count(j, "failed_steps");
   statistics.factorizations = optional_count(j, "factorizations");
   statistics.newton_iterations = optional_count(j, "newton_iterations");
-}
-
-inline void read_slip_program(const JsonReader& j, rig::SlipProgram& p, const char* unit) {
-  j.only_keys({unit[0] == 'p' ? "max_percent" : "max_deg", unit[0] == 'p' ? "step_percent" : "step_deg",
-               "transition_time_s", "hold_time_s", "averaging_time_s"});
-  p.max = j[std::string("max_") + unit].positive();
-  p.step = j[std::string("step_") + unit].positive();
-  p.transition_time = j["transition_time_s"].positive();
-  p.hold_time = j["hold_time_s"].positive();
-  p.averaging_window = j["averaging_time_s"].positive();
-}
-
-inline void read_integrator(const JsonReader& j, integrate::GeneralizedAlphaOptions& o) {
-  j.only_keys({"step_s", "rho_infinity", "keep_decomposition_steps", "local_correction_threshold",
-               "symmetry_cache_size", "rotational_accuracy_weight"});
-  o.step = j["step_s"].positive();
-  o.rho_infinity = j["rho_infinity"].number_in(0.0, 1.0);
-  o.keep_decomposition_steps = static_cast<int>(j["keep_decomposition_steps"].integer_in(0, 1000000));
-  // Absent in files written before the local correction existed: it was off.
-  o.local_correction_threshold = j.has("local_correction_threshold") ? j["local_correction_threshold"].number_in(0.0, 1e6) : 0.0;
-  // Absent in files written before the Newton matrices by symmetry phase: none were kept.
-  o.symmetry_cache_size =
-      j.has("symmetry_cache_size") ? static_cast<int>(j["symmetry_cache_size"].integer_in(0, 64)) : 0;
-  // Absent in files written before the tire's weight reached the rig's integrator: it was 1.
-  o.rotational_accuracy_weight = j.has("rotational_accuracy_weight")
-                                     ? j["rotational_accuracy_weight"].number_in(0.01, 1.0, "the manual's range (33.3.4)")
-                                     : 1.0;
 }
 
 } // namespace detail
@@ -275,8 +308,8 @@ inline nlohmann::ordered_json rig_result_json(const rig::SeriesResult& series, c
   settings["n_s"] = info.segments;
   settings["n_alpha"] = info.sections;
   settings["speed_m_per_s"] = o.speed;
-  settings["longitudinal"] = detail::slip_program_json(o.longitudinal, "percent");
-  settings["lateral"] = detail::slip_program_json(o.lateral, "deg");
+  settings["longitudinal"] = detail::write_settings(o.longitudinal, detail::slip_program_fields(true));
+  settings["lateral"] = detail::write_settings(o.lateral, detail::slip_program_fields(false));
   settings["free_rolling_time_s"] = o.free_rolling_time;
   settings["free_rolling_averaging_time_s"] = o.free_rolling_window;
   settings["settle_time_s"] = o.settle_time;
@@ -285,8 +318,8 @@ inline nlohmann::ordered_json rig_result_json(const rig::SeriesResult& series, c
   turn["angle_deg"] = detail::degrees_per_radian * o.turn.angle;
   turn["duration_s"] = o.turn.duration;
   turn["hold_time_s"] = o.turn.hold_time;
-  turn["integrator"] = detail::integrator_json(o.turn.integrator);
-  settings["integrator"] = detail::integrator_json(o.integrator);
+  turn["integrator"] = detail::write_settings(o.turn.integrator, detail::integrator_fields());
+  settings["integrator"] = detail::write_settings(o.integrator, detail::integrator_fields());
   nlohmann::ordered_json& statics = settings["statics"];
   statics["shift_mm"] = 1e3 * o.statics.shift;
   statics["yaw_deg"] = detail::degrees_per_radian * o.statics.yaw;
@@ -473,8 +506,8 @@ inline RigResultFile read_rig_result(const nlohmann::json& document, const std::
     info.segments = g["n_s"].integer_in(1, 100000, "profile segments");
     info.sections = g["n_alpha"].integer_in(1, 100000, "sections");
     o.speed = g["speed_m_per_s"].positive();
-    detail::read_slip_program(g["longitudinal"], o.longitudinal, "percent");
-    detail::read_slip_program(g["lateral"], o.lateral, "deg");
+    detail::read_settings(g["longitudinal"], o.longitudinal, detail::slip_program_fields(true));
+    detail::read_settings(g["lateral"], o.lateral, detail::slip_program_fields(false));
     o.free_rolling_time = g["free_rolling_time_s"].positive();
     o.free_rolling_window = g["free_rolling_averaging_time_s"].positive();
     o.settle_time = g["settle_time_s"].non_negative();
@@ -484,9 +517,9 @@ inline RigResultFile read_rig_result(const nlohmann::json& document, const std::
     o.turn.angle = turn["angle_deg"].positive() / detail::degrees_per_radian;
     o.turn.duration = turn["duration_s"].positive();
     o.turn.hold_time = turn["hold_time_s"].non_negative();
-    detail::read_integrator(g["integrator"], o.integrator);
+    detail::read_settings(g["integrator"], o.integrator, detail::integrator_fields());
     o.turn.integrator = o.integrator;  // the turn's own integrator is optional: the series' by default
-    if (turn.has("integrator")) detail::read_integrator(turn["integrator"], o.turn.integrator);
+    if (turn.has("integrator")) detail::read_settings(turn["integrator"], o.turn.integrator, detail::integrator_fields());
     const JsonReader statics = g["statics"];
     statics.only_keys({"shift_mm", "yaw_deg", "load_step"});
     o.statics.shift = 1e-3 * statics["shift_mm"].positive();
