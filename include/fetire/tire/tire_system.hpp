@@ -168,12 +168,8 @@ public:
     update_held(t);
     if constexpr (with_contact) {
       // The wheel's coordinates and rates into workspaces of their size (no allocation).
-      accepted_q_ = full_q_;
-      accepted_q_dot_ = full_q_dot_;
-      for (std::size_t k = 0; k < selected_.size(); ++k) {
-        accepted_q_[selected_[k]] = q[static_cast<Eigen::Index>(k)];
-        accepted_q_dot_[selected_[k]] = q_dot[static_cast<Eigen::Index>(k)];
-      }
+      to_wheel(q, full_q_, accepted_q_);
+      to_wheel(q_dot, full_q_dot_, accepted_q_dot_);
       const auto& mesh = model_.mesh;
       contact::ContactAcceptance& acceptance = *acceptance_;
       const Vector12 zero = Vector12::Zero();
@@ -198,15 +194,15 @@ public:
 
   /// All coordinates of the wheel for the system's coordinates q (the held ones filled in).
   VectorX wheel_coordinates(const VectorX& q) const {
-    VectorX full = full_q_;
-    for (std::size_t k = 0; k < selected_.size(); ++k) full[selected_[k]] = q[static_cast<Eigen::Index>(k)];
+    VectorX full;
+    to_wheel(q, full_q_, full);
     return full;
   }
   /// All rates of the wheel (held coordinates: their prescribed rates at the last evaluation
   /// or accepted step; zero at rest).
   VectorX wheel_rates(const VectorX& q_dot) const {
-    VectorX full = full_q_dot_;
-    for (std::size_t k = 0; k < selected_.size(); ++k) full[selected_[k]] = q_dot[static_cast<Eigen::Index>(k)];
+    VectorX full;
+    to_wheel(q_dot, full_q_dot_, full);
     return full;
   }
   /// The system's coordinates from all of the wheel's.
@@ -221,6 +217,13 @@ public:
   const std::vector<int>& selected_coordinates() const { return selected_; }
 
 private:
+  /// `wheel` (the held values) with the system's values `system` at their wheel coordinates,
+  /// into `out` (no allocation once `out` has the wheel's size).
+  void to_wheel(const VectorX& system, const VectorX& wheel, VectorX& out) const {
+    out = wheel;
+    for (std::size_t k = 0; k < selected_.size(); ++k) out[selected_[k]] = system[static_cast<Eigen::Index>(k)];
+  }
+
   void build_selection() {
     const int n = static_cast<int>(model_.coordinate_count()), rim = model_.rim_first();
     for (int k = 0; k < rim; ++k) selected_.push_back(k);
